@@ -33,6 +33,7 @@ Options:
   --version         print the version
   --list-params     print every parameter with its default and exit
   --no-conf         do not read server.conf / player.conf
+  --warm-up         compile the kernels into numba's cache and exit (make install does)
 
 Parameters use rcssserver's names, e.g.:
   server::port=6000 server::coach_port=6001 server::olcoach_port=6002
@@ -66,13 +67,23 @@ def build_stadium(argv: list[str], host: str = "127.0.0.1", use_conf: bool = Tru
     sp = P.server_params({**sv_conf, **sv})
     pp = P.player_params({**pl_conf, **pl})
     seed = int(getattr(sp, "random_seed", -1))
+    warm_up()
     return Stadium(sp, pp, host=host, seed=seed, log=log)
+
+
+def warm_up() -> None:
+    """Compile, or load from numba's cache, the sensor kernels before any socket opens: a first
+    ``see`` must not stall the game (the physics kernels load in ``init_weather``)."""
+    from server.sensors import body_sensor, vision
+
+    vision.warm_up()
+    body_sensor.warm_up()
 
 
 async def _serve(stadium) -> None:
     from server.timer import run_realtime, run_synch
 
-    with trio.open_signal_receiver(signal.SIGINT, signal.SIGTERM) as signals:
+    with trio.open_signal_receiver(*_SIGNALS) as signals:
         async with trio.open_nursery() as nursery:
 
             async def watch() -> None:
@@ -87,6 +98,42 @@ async def _serve(stadium) -> None:
             else:
                 await run_realtime(stadium)
             nursery.cancel_scope.cancel()
+
+
+# rcssserver's main installs one handler for all three: each finishes the game (logs closed)
+_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
+
+
+class _SecondSignal(Exception):
+    """A signal arrived outside the trio loop: while starting up or already shutting down."""
+
+
+def _raise_second(signum: int, frame: object) -> None:
+    raise _SecondSignal(signum)
+
+
+def _shutdown(stadium, msg: str) -> None:
+    """Stadium::finalize, hurried by a second signal but never leaving broken logs.
+
+    The only slow part is waiting for the teams ``server::team_l_start`` started; a second
+    signal cuts that short. Closing the logs and printing the results then run with the
+    signals blocked (a few milliseconds), and any signal that came meanwhile is dropped:
+    rcssserver, too, finalizes once and ignores what follows.
+    """
+    for sig in _SIGNALS:
+        signal.signal(sig, _raise_second)
+    try:
+        stadium.team_starter.kill()
+    except _SecondSignal:
+        pass
+    signal.pthread_sigmask(signal.SIG_BLOCK, _SIGNALS)
+    try:
+        stadium.finalize(msg)
+        stadium.close()
+    finally:
+        for sig in _SIGNALS:
+            signal.signal(sig, signal.SIG_IGN)
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, _SIGNALS)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -106,6 +153,12 @@ def main(argv: list[str] | None = None) -> int:
         if a == "--list-params":
             for row in P.SERVER_PARAMS:
                 print(f"server::{row[0]} = {row[2]}")
+            return 0
+        if a == "--warm-up":  # fill numba's cache (make install), then exit
+            from server.physics import step as physics
+
+            warm_up()
+            physics.warm_up(physics.PhysicsParams(P.server_params({}), _default_types()))
             return 0
         if a == "--no-conf":
             use_conf = False
@@ -132,17 +185,26 @@ def main(argv: list[str] | None = None) -> int:
     except OSError as exc:
         print(f"rolesoccer-server: cannot open sockets: {exc}", file=sys.stderr)
         return 2
-    p, c, o = stadium.ports
-    print(VERSION, flush=True)
-    print(f"Listening on {host}: players/monitors {p}, trainer {c}, online coach {o}; "
-          f"{'synch' if stadium.sp.synch_mode else 'real-time'} mode, seed {stadium.seed}",
-          flush=True)
+    # From here a signal, even before trio's receiver is in place (or after it is gone),
+    # shuts the game down with its logs finished.
+    for sig in _SIGNALS:
+        signal.signal(sig, _raise_second)
     try:
+        p, c, o = stadium.ports
+        print(VERSION, flush=True)
+        print(f"Listening on {host}: players/monitors {p}, trainer {c}, online coach {o}; "
+              f"{'synch' if stadium.sp.synch_mode else 'real-time'} mode, seed {stadium.seed}",
+              flush=True)
         trio.run(_serve, stadium)
-    except KeyboardInterrupt:
+    except (KeyboardInterrupt, _SecondSignal):
         pass
     finally:
         # Stadium::finalize (a no-op after game over): the logs are completed and renamed
-        stadium.finalize("Server Killed. Exiting...")
-        stadium.close()
+        _shutdown(stadium, "Server Killed. Exiting...")
     return 0
+
+
+def _default_types() -> list:
+    from protocol.player_types import generate
+
+    return generate(P.player_params({}), P.server_params({}))

@@ -4,7 +4,7 @@ The stadium owns the world arrays, the seeded generator and every client socket.
 timing of its own: :mod:`server.timer` calls its phases (``recv``, ``new_simulator_step``,
 ``send_sense_body``, ``send_visuals``, ``send_synch_visuals``, ``send_coach_messages``,
 ``send_think``) on rcssserver's schedule. Datagrams are handled as they are read in ``recv``:
-player datagrams become entries of :class:`server.commands.Commands` that the next step
+player datagrams become entries of :class:`server.physics.commands.Commands` that the next step
 executes; trainer datagrams act at once, as in rcssserver.
 """
 
@@ -20,29 +20,31 @@ import numpy as np
 from protocol.init_messages import player_init_messages
 from protocol.numfmt import datagram
 from protocol.player_types import generate as generate_player_types
-from server import coach_vision, physics
-from server.clients import Client, CoachClient, MonitorClient, PlayerClient
-from server.commands import Commands
-from server.gamelog import GameLogger
-from server.init_parser import parse_olcoach_init, parse_player_port_init, parse_trainer_init
-from server.monitor import MonitorHub
-from server.netio import Addr, Poller
-from server.online_coach import OnlineCoaches
-from server.params_view import ensure_params
-from server.player_parser import Command, parse_player_commands
-from server.referee import Referee, extra_half_time_cycles, half_time_cycles
-from server.sensors import SensorHub
-from server.team_start import TeamStarter
-from server.trainer import TrainerCommands
-from server.world import (
+from server.coaches.online_coach import OnlineCoaches
+from server.coaches.team_start import TeamStarter
+from server.coaches.trainer import TrainerCommands
+from server.logs.gamelog import GameLogger
+from server.logs.monitor import MonitorHub
+from server.logs.results import results_text
+from server.net.clients import Client, CoachClient, MonitorClient, PlayerClient
+from server.net.init_parser import parse_olcoach_init, parse_player_port_init, parse_trainer_init
+from server.net.netio import Addr, Poller
+from server.net.player_parser import Command, parse_player_commands
+from server.physics import step as physics
+from server.physics.commands import Commands
+from server.physics.modes import PLAY_MODES
+from server.physics.params_view import ensure_params
+from server.physics.world import (
     GOAL_DEPTH,
     GOAL_POST_RADIUS,
     LEFT,
+    NUM_SLOTS,
     PITCH_LENGTH,
     PITCH_WIDTH,
     RED_CARD,
     RIGHT,
     SLOT_SIDE,
+    SLOT_UNUM,
     TEAM_SIZE,
     VIEW_HIGH,
     VIEW_LOW,
@@ -55,22 +57,18 @@ from server.world import (
     recover_player,
     slot_of,
 )
+from server.referee.geometry import extra_half_time_cycles, half_time_cycles
+from server.referee.referee import Referee
+from server.sensors import coach_vision
+from server.sensors.hub import SensorHub
 
 __all__ = ["Stadium", "PLAY_MODES"]
 
-PLAY_MODES = (
-    "", "before_kick_off", "time_over", "play_on", "kick_off_l", "kick_off_r", "kick_in_l",
-    "kick_in_r", "free_kick_l", "free_kick_r", "corner_kick_l", "corner_kick_r", "goal_kick_l",
-    "goal_kick_r", "goal_l", "goal_r", "drop_ball", "offside_l", "offside_r", "penalty_kick_l",
-    "penalty_kick_r", "first_half_over", "pause", "human_judge", "foul_charge_l",
-    "foul_charge_r", "foul_push_l", "foul_push_r", "foul_multiple_attack_l",
-    "foul_multiple_attack_r", "foul_ballout_l", "foul_ballout_r", "back_pass_l", "back_pass_r",
-    "free_kick_fault_l", "free_kick_fault_r", "catch_fault_l", "catch_fault_r",
-    "indirect_free_kick_l", "indirect_free_kick_r", "penalty_setup_l", "penalty_setup_r",
-    "penalty_ready_l", "penalty_ready_r", "penalty_taken_l", "penalty_taken_r",
-    "penalty_miss_l", "penalty_miss_r", "penalty_score_l", "penalty_score_r",
-    "illegal_defense_l", "illegal_defense_r",
-)
+# Stadium::doRecvFromClients reads in this order: players, monitors, the player port, online
+# coaches and their port, the trainer and its port.
+(READ_PLAYER, READ_MONITOR, READ_PLAYER_PORT, READ_OLCOACH, READ_OLCOACH_PORT, READ_TRAINER,
+ READ_TRAINER_PORT) = range(7)
+
 _SIDE_CHAR = ("l", "r")
 # Play modes in which time stands still until the referee changes the mode (Stadium::step).
 _FROZEN_MODES = frozenset({
@@ -119,6 +117,7 @@ class Stadium:
         physics.init_weather(self.world, sp, self.rng)
         self.commands = Commands()
         self.poller = Poller(on_error=self._handler_error)
+        self._commands_applied = False
         self.alive = True
         self.host = host
         self.players: dict[int, PlayerClient] = {}
@@ -129,10 +128,12 @@ class Stadium:
         self.kick_off_side = LEFT
         self.last_playon_start = 0
         self._addr_map: dict[str, dict[Addr, Client]] = {"player": {}, "trainer": {}, "olcoach": {}}
-        self.player_sock = self.poller.open_socket(host, int(sp.port), self._on_player_port)
-        self.trainer_sock = self.poller.open_socket(host, int(sp.coach_port), self._on_trainer_port)
+        self.player_sock = self.poller.open_socket(host, int(sp.port), self._on_player_port,
+                                                   group=READ_PLAYER_PORT)
+        self.trainer_sock = self.poller.open_socket(host, int(sp.coach_port), self._on_trainer_port,
+                                                    group=READ_TRAINER_PORT)
         self.olcoach_sock = self.poller.open_socket(host, int(sp.olcoach_port),
-                                                    self._on_olcoach_port)
+                                                    self._on_olcoach_port, group=READ_OLCOACH_PORT)
         self.sensors = SensorHub(self)
         self.trainer_commands = TrainerCommands(self)
         # rcssserver deletes its referees in coach mode without coach_w_referee (Stadium::init)
@@ -147,6 +148,9 @@ class Stadium:
         self.logger = GameLogger(self)
         self._errors_seen: set[str] = set()
         self._reseeded = False
+        # an online coach that left closes its team's coach socket for good (initOnlineCoach
+        # connects it without reopening it: "(error connection_failed)")
+        self._olcoach_closed = [False, False]
 
     # ------------------------------------------------------------------ addresses
     @property
@@ -167,13 +171,15 @@ class Stadium:
     # ------------------------------------------------------------------ sending
     def send(self, client: Client, text: str) -> None:
         if client.connected:
-            self.poller.send(client.sock, datagram(text), client.addr)
+            self.poller.send(client.sock, client.wire(datagram(text)), client.addr)
 
     def send_raw(self, sock: Any, text: str, addr: Addr) -> None:
         self.poller.send(sock, datagram(text), addr)
 
     def recv(self) -> int:
-        return self.poller.drain()
+        n = self.poller.drain()
+        self.remove_disconnected_clients()
+        return n
 
     # ------------------------------------------------------------------ init ports
     def _first_datagram(self, port: str, data: bytes, addr: Addr) -> str | None:
@@ -191,11 +197,19 @@ class Stadium:
         if text is None:
             return
         self._init_text = text
+        reconnect = text.startswith("(reconnect ")
+        if reconnect and self.world.play_mode == "play_on":
+            # rcssserver refuses any reconnect in play_on before it parses it
+            self.send_raw(self.player_sock, "(error cannot_reconnect_while_playon)", addr)
+            return
         parsed = parse_player_port_init(text)
         kind = parsed[0]
         if kind == "error":
             self.poller.stats.malformed += 1
             self.send_raw(self.player_sock, parsed[1], addr)
+            if reconnect:
+                # ... and after a malformed one goes on with what sscanf left unset: no player
+                self.send_raw(self.player_sock, "(error no_such_team_or_player)", addr)
         elif kind == "init":
             self._init_player(parsed[1], parsed[2], parsed[3], addr)
         elif kind == "reconnect":
@@ -243,15 +257,21 @@ class Stadium:
         if self.olcoaches[side] is not None:
             self.send_raw(self.olcoach_sock, "(error already_have_coach)", addr)
             return
+        if self._olcoach_closed[side]:
+            self.send_raw(self.olcoach_sock, "(error connection_failed)", addr)
+            return
         if not 1 <= _int_version(version) <= 19:
             self.send_raw(self.olcoach_sock, "(error illegal_client_version)", addr)
             return
         coach = CoachClient(sock=None, addr=addr, version=version,  # type: ignore[arg-type]
                             enforce_dedicated=version >= 8.0, side=side, name=name)
-        coach.sock = self.poller.open_socket(self.host, 0, self._client_handler(coach))
+        coach.sock = self.poller.open_socket(self.host, 0, self._client_handler(coach),
+                                             group=READ_OLCOACH, peer=addr)
         self.olcoaches[side] = coach
         self._addr_map["olcoach"][addr] = coach
-        self.send(coach, f"(init {_SIDE_CHAR[side]} ok)")
+        # SerializerOnlineCoachStdv1 (before v6) sends no side
+        self.send(coach, "(init ok)" if _int_version(version) < 6
+                  else f"(init {_SIDE_CHAR[side]} ok)")
         for text in player_init_messages(version, self.sp, self.pp, self.player_types):
             self.send(coach, text)
         self.online_coaches.connected(coach)
@@ -299,14 +319,17 @@ class Stadium:
         self.team_size[side] = unum
         client = PlayerClient(sock=None, addr=addr, version=version,  # type: ignore[arg-type]
                               enforce_dedicated=version >= 8.0, slot=slot)
-        client.sock = self.poller.open_socket(self.host, 0, self._client_handler(client))
+        client.sock = self.poller.open_socket(self.host, 0, self._client_handler(client),
+                                              group=READ_PLAYER, peer=addr)
         enable_player(self.world, slot, self.sp, self.player_types, 0, goalie)
+        self.world.version[slot] = version  # the tackle model differs before v12
         self.players[slot] = client
         self._addr_map["player"][addr] = client
         self.logger.recv_player(team, unum, self._init_text)
         self.send(client, f"(init {_SIDE_CHAR[side]} {unum} {self.world.play_mode})")
         for text in player_init_messages(version, self.sp, self.pp, self.player_types):
             self.send(client, text)
+        self._send_changed_players(client, side)
         if version >= 18:
             self._synch_see(client)
         self.log(f"A new (v{int(version)}) player ({team} {unum}) connected.")
@@ -329,14 +352,31 @@ class Stadium:
             self._drop_client(old)
         client = PlayerClient(sock=None, addr=addr, version=version,  # type: ignore[arg-type]
                               enforce_dedicated=version >= 8.0, slot=slot)
-        client.sock = self.poller.open_socket(self.host, 0, self._client_handler(client))
+        client.sock = self.poller.open_socket(self.host, 0, self._client_handler(client),
+                                              group=READ_PLAYER, peer=addr)
         self.world.active[slot] = True
+        self.world.version[slot] = version
         self.players[slot] = client
         self._addr_map["player"][addr] = client
         self.send(client, f"(reconnect {_SIDE_CHAR[side]} {self.world.play_mode})")
         for text in player_init_messages(version, self.sp, self.pp, self.player_types):
             self.send(client, text)
+        self._send_changed_players(client, side)
         self.log(f"A player ({team} {unum}) reconnected.")
+
+    def _send_changed_players(self, client: PlayerClient, side: int) -> None:
+        """InitSenderPlayerV7::sendChangedPlayers: the end of a v7+ handshake names every
+        player whose type is not the default, with the type for team-mates only, so a player
+        that joins after substitutions knows them (slot order, as rcssserver's players)."""
+        if client.version < 7.0:
+            return
+        for s in range(NUM_SLOTS):
+            t = int(self.world.ptype[s])
+            if t == 0:
+                continue
+            unum = int(SLOT_UNUM[s])
+            self.send(client, f"(change_player_type {unum} {t})" if int(SLOT_SIDE[s]) == side
+                      else f"(change_player_type {unum})")
 
     def _init_trainer(self, version: float, addr: Addr) -> None:
         if not 1 <= _int_version(version) <= 19:
@@ -344,7 +384,8 @@ class Stadium:
             return
         coach = CoachClient(sock=None, addr=addr, version=version,  # type: ignore[arg-type]
                             enforce_dedicated=version >= 8.0, side=None)
-        coach.sock = self.poller.open_socket(self.host, 0, self._client_handler(coach))
+        coach.sock = self.poller.open_socket(self.host, 0, self._client_handler(coach),
+                                             group=READ_TRAINER, peer=addr)
         self.trainer = coach
         self._addr_map["trainer"][addr] = coach
         self.send(coach, "(init ok)")
@@ -362,9 +403,8 @@ class Stadium:
             return
         mon = MonitorClient(sock=None, addr=addr, version=version,  # type: ignore[arg-type]
                             enforce_dedicated=version < 0 or version >= 2.0)
-        mon.sock = self.poller.open_socket(self.host, 0, self._client_handler(mon))
-        # rcssserver's monitor socket is connected: a vanished monitor's ICMP error ends it
-        mon.sock.connect(addr)
+        mon.sock = self.poller.open_socket(self.host, 0, self._client_handler(mon),
+                                           group=READ_MONITOR, peer=addr)
         self.monitors.append(mon)
         self._addr_map["player"][addr] = mon
         self.monitor_hub.send_init(mon)
@@ -390,6 +430,45 @@ class Stadium:
             elif client.side is not None and self.olcoaches[client.side] is client:
                 self.olcoaches[client.side] = None
 
+    # ------------------------------------------------------------------ leaving
+    def remove_disconnected_clients(self) -> None:
+        """Stadium::removeDisconnectedClients: a client whose socket reported its peer gone
+        (ICMP port unreachable after its process died) is taken off as if it had said bye."""
+        refused = self.poller.take_refused()
+        if not refused:
+            return
+        gone = {id(s) for s in refused}
+        clients: list[Client] = [*self.players.values(), *self.monitors,
+                                 *(c for c in self.olcoaches if c is not None)]
+        if self.trainer is not None:
+            clients.append(self.trainer)
+        for c in clients:
+            if id(c.sock) in gone:
+                self.disconnect(c)
+
+    def disconnect(self, client: Client) -> None:
+        """A client leaves (bye, dispbye, or vanished): Player::disable (off the field, cards
+        kept, no more waited for), OnlineCoach::disable, Coach::disable or the monitor's
+        removal, each with the line rcssserver prints."""
+        if not client.connected:
+            return
+        if isinstance(client, PlayerClient):
+            slot = client.slot
+            if self.world.active[slot]:
+                team = self.world.team_names[int(SLOT_SIDE[slot])]
+                self.log(f"A player disconnected : ({team} {slot % TEAM_SIZE + 1})")
+            disable_player(self.world, slot)
+        elif isinstance(client, MonitorClient):
+            self.log("A monitor disconnected")
+        elif isinstance(client, CoachClient) and client is self.trainer:
+            self.log("An offline coach disconnected")
+        elif isinstance(client, CoachClient) and client.side is not None:
+            team = self.world.team_names[client.side]
+            self.log(f"An online coach disconnected : ({team}"
+                     f"{' ' + client.name if client.name else ''})")
+            self._olcoach_closed[client.side] = True
+        self._drop_client(client)
+
     # ------------------------------------------------------------------ client datagrams
     def _client_handler(self, client: Client) -> Callable[[bytes, Addr], None]:
         def handle(data: bytes, addr: Addr) -> None:
@@ -401,6 +480,9 @@ class Stadium:
         return handle
 
     def _client_message(self, client: Client, data: bytes) -> None:
+        data = client.unwire(data)
+        if not data:
+            return
         text, terminated = _decode(data)
         if not terminated and client.version >= 8.0:
             self.send(client, "(warning message_not_null_terminated)")
@@ -433,12 +515,14 @@ class Stadium:
             return
         if name == "dash":
             self.commands.dash(slot, args[0], args[1] if len(args) > 1 else 0.0)
+        elif name == "dash_legs":
+            self.commands.dash_legs(slot, args[0], args[1])
         elif name == "turn":
             self.commands.turn(slot, args[0])
         elif name == "kick":
             self.commands.kick(slot, args[0], args[1])
         elif name == "long_kick":
-            pass  # rcssserver 19 parses it but long_kick_max_power... only with long kicks enabled
+            pass  # rcssserver 19's Player::long_kick returns at once: parsed, then no effect
         elif name == "tackle":
             self.commands.tackle(slot, args[0], bool(args[1]) if len(args) > 1 else False)
         elif name == "catch":
@@ -466,10 +550,11 @@ class Stadium:
             opp = int(w.score[1 - side]) if (side == RIGHT or w.team_names[RIGHT]) else 0
             self.send(c, f"(score {w.time} {our} {opp})")
         elif name == "compression":
-            self.send(c, "(warning compression_unsupported)")
+            if args[0] <= 9:  # Player::compression: above 9, no reply
+                self.send(c, f"(ok compression {args[0]})")
+                c.set_compression(args[0])
         elif name == "bye":
-            disable_player(w, slot)
-            self._drop_client(c)
+            self.disconnect(c)
         elif name == "done":
             c.done = True
         elif name == "pointto":
@@ -589,10 +674,9 @@ class Stadium:
             # stream here makes a seeded game depend only on what the clients send from then on.
             self.rng = np.random.default_rng([self.seed, 1])
             self._reseeded = True
-            # Likewise each player's see phase: it was set by its connection time. Starting
-            # every count at the kick-off is one of the phases rcssserver could have had.
-            for c in self.players.values():
-                c.visual_count = 0
+            # Each player's see count goes on from its connection, as in rcssserver (whose
+            # schedule the differential suite compares): a client that wants the same see
+            # cycles in every run realigns it itself (a narrow view resets the count).
         self.world.play_mode = mode
         self.referee.play_mode_change(mode)
         if mode in _KICK_OFF_SIDE:
@@ -666,12 +750,24 @@ class Stadium:
         return "in_field"
 
     # ------------------------------------------------------------------ cycle phases
+    def end_think_phase(self) -> None:
+        """The think phase is over: run its commands now (rcssserver runs each on arrival),
+        so what is sent before the next step (a v<18 ``see``) already shows their effects."""
+        if not self._commands_applied:
+            self.world.events = []
+            physics.apply_commands(self.world, self.commands, self.rng, self.pparams,
+                                   referee=self.referee)
+            self._commands_applied = True
+
     def new_simulator_step(self) -> None:
         """Stadium::step: execute the think phase's commands and advance the world."""
         cmds = self.commands
+        applied = self._commands_applied
         self.commands = Commands()
+        self._commands_applied = False
         self.online_coaches.new_step()
-        physics.step(self.world, cmds, self.rng, self.pparams, referee=self.referee)
+        physics.step(self.world, cmds, self.rng, self.pparams, referee=self.referee,
+                     commands_applied=applied)
         w = self.world
         game = int(self.sp.nr_normal_halfs) * half_time_cycles(self.sp)
         if w.stoppage_time == 0 and w.time > 0 and game > 0 and w.time % game == 0:
@@ -688,8 +784,9 @@ class Stadium:
             return
         self._finalized = True
         self.team_starter.kill()
-        self.log(msg)
+        self.log("\n" + msg)
         self.logger.close()
+        self.log(results_text(self, self.logger.start_time))
         for hook in self.finalize_hooks:
             hook(msg)
         self.alive = False

@@ -125,6 +125,7 @@ async def run_synch(stadium: Stadium, max_cycles: int | None = None) -> None:
         if lcmt >= s.sim * (s.c_synch - 1) + float(sp.synch_offset):
             if await think_phase(stadium, state):
                 stadium.alive = False
+            stadium.end_think_phase()
             s.c_synch += 1
         if lcmt >= s.lcm:
             lcmt = 0.0

@@ -1,0 +1,1 @@
+"""The trainer (offline coach), the online coaches and the team starter."""

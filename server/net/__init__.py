@@ -1,0 +1,1 @@
+"""Datagrams in: UDP endpoints, clients, and the init and command grammars."""

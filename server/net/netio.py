@@ -1,0 +1,192 @@
+"""UDP sockets for the server, and one trio-friendly poller over all of them.
+
+rcssserver reads its sockets only at fixed points of its cycle (during the think wait in synch
+mode, every recv_step in real time). We keep that: datagrams wait in the kernel until the cycle
+calls :meth:`Poller.drain`, which reads every ready socket without blocking. Waiting for input is
+one ``trio.lowlevel.wait_readable`` on an epoll descriptor that covers all client sockets, so a
+cycle costs one wake-up however many clients there are, not one task per socket.
+
+Sends are plain non-blocking ``sendto``: a full socket buffer or a vanished peer never blocks the
+cycle; the datagram is dropped and counted, as a UDP server must.
+
+A client's own socket is connected to the client's address, as rcssserver's RemoteClient is, so
+the kernel reports the ICMP "port unreachable" its vanished process causes: the next send or
+receive on that socket fails with ECONNREFUSED. That socket is then *refused*: it is read no
+more, and :meth:`Poller.take_refused` hands it to the stadium, which takes the client off
+(rcssserver's RemoteClient::close, then Stadium::removeDisconnectedClients).
+"""
+
+from __future__ import annotations
+
+import errno
+import select
+import socket
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import trio
+
+Addr = tuple[str, int]
+Handler = Callable[[bytes, Addr], None]
+
+MAX_DATAGRAM = 8192
+
+
+@dataclass
+class NetStats:
+    """Counters a user can read in the server log: what was dropped, and why."""
+
+    received: int = 0
+    sent: int = 0
+    send_failed: int = 0
+    oversized: int = 0
+    empty: int = 0
+    malformed: int = 0
+    handler_errors: int = 0
+
+
+@dataclass
+class Poller:
+    """All server sockets in one epoll set, each with the handler for its datagrams."""
+
+    stats: NetStats = field(default_factory=NetStats)
+    on_error: Callable[[BaseException, bytes], None] | None = None
+
+    def __post_init__(self) -> None:
+        self._ep = select.epoll()
+        self._handlers: dict[int, tuple[socket.socket, Handler]] = {}
+        self._order: dict[int, tuple[int, int]] = {}
+        self._seq = 0
+        self._refused: list[socket.socket] = []
+        self._connected: set[int] = set()
+
+    def open_socket(self, host: str, port: int, handler: Handler, group: int = 0,
+                    peer: Addr | None = None) -> socket.socket:
+        """Bind a UDP socket (port 0 = an ephemeral one) and read it with ``handler``.
+
+        ``group`` orders the reading when several sockets have datagrams: lower groups first,
+        then the order the sockets were opened in (rcssserver reads its players, monitors, the
+        player port, the online coaches, then the trainer, in connection order: which of two
+        datagrams acts first is visible, e.g. an online coach's init before its team's).
+        ``peer`` connects the socket to one client's address (see the module docstring).
+        """
+        sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        try:
+            if port:
+                sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+            sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 1 << 20)
+            sock.setsockopt(socket.SOL_SOCKET, socket.SO_SNDBUF, 1 << 20)
+            sock.bind((host, port))
+            sock.setblocking(False)
+            if peer is not None:
+                sock.connect(peer)
+                self._connected.add(sock.fileno())
+        except OSError:
+            sock.close()
+            raise
+        self._handlers[sock.fileno()] = (sock, handler)
+        self._seq += 1
+        self._order[sock.fileno()] = (group, self._seq)
+        self._ep.register(sock.fileno(), select.EPOLLIN)
+        return sock
+
+    def close_socket(self, sock: socket.socket) -> None:
+        fd = sock.fileno()
+        self._connected.discard(fd)
+        self._refused = [s for s in self._refused if s is not sock]
+        if fd in self._handlers:
+            del self._handlers[fd]
+            self._order.pop(fd, None)
+            try:
+                self._ep.unregister(fd)
+            except OSError:
+                pass
+        sock.close()
+
+    def send(self, sock: socket.socket, data: bytes, addr: Addr) -> None:
+        try:
+            sock.sendto(data, addr)
+            self.stats.sent += 1
+        except OSError as exc:
+            self.stats.send_failed += 1
+            if exc.errno == errno.ECONNREFUSED:
+                self._refuse(sock)
+
+    def _refuse(self, sock: socket.socket) -> None:
+        """The peer of a connected socket has gone: stop reading it, report it once."""
+        fd = sock.fileno()
+        if fd < 0 or fd not in self._handlers or any(s is sock for s in self._refused):
+            return
+        self._refused.append(sock)
+        try:
+            self._ep.unregister(fd)
+        except OSError:
+            pass
+
+    def take_refused(self) -> list[socket.socket]:
+        """The sockets whose peer has gone since the last call, in the order they failed."""
+        if not self._refused:
+            return []
+        out, self._refused = self._refused, []
+        return out
+
+    def drain(self) -> int:
+        """Read every datagram waiting on any socket now; return how many were handled."""
+        handled = 0
+        while True:
+            events = self._ep.poll(0)
+            if not events:
+                return handled
+            if len(events) > 1:
+                order = self._order
+                events.sort(key=lambda e: order.get(e[0], (99, 0)))
+            for fd, _ in events:
+                entry = self._handlers.get(fd)
+                if entry is None:
+                    continue
+                sock, handler = entry
+                # Read a bounded batch per socket per pass, so one flooding client cannot
+                # starve the others: epoll reports it again on the next pass.
+                for _ in range(64):
+                    try:
+                        data, addr = sock.recvfrom(MAX_DATAGRAM + 1)
+                    except BlockingIOError:
+                        break
+                    except OSError as exc:
+                        # ICMP port unreachable from a vanished peer shows up here on Linux;
+                        # on a connected socket it means the client has gone.
+                        if exc.errno in (errno.ECONNREFUSED, errno.EHOSTUNREACH):
+                            if fd in self._connected:
+                                self._refuse(sock)
+                                break
+                            continue
+                        break
+                    self.stats.received += 1
+                    if not data:
+                        self.stats.empty += 1
+                        continue
+                    if len(data) > MAX_DATAGRAM:
+                        self.stats.oversized += 1
+                        continue
+                    try:
+                        handler(data, addr)
+                    except Exception as exc:  # noqa: BLE001 - one bad datagram never stops the game
+                        self.stats.handler_errors += 1
+                        if self.on_error is not None:
+                            self.on_error(exc, data)
+                    handled += 1
+                    if fd not in self._handlers:
+                        break
+
+    async def wait(self, timeout: float) -> None:
+        """Sleep until some socket is readable or ``timeout`` seconds pass."""
+        if timeout <= 0:
+            await trio.lowlevel.checkpoint()
+            return
+        with trio.move_on_after(timeout):
+            await trio.lowlevel.wait_readable(self._ep.fileno())
+
+    def close(self) -> None:
+        for sock, _ in list(self._handlers.values()):
+            self.close_socket(sock)
+        self._ep.close()

@@ -1,0 +1,498 @@
+"""The simulation step of rcssserver 19 as a pure function of (world, commands, rng).
+
+``step(world, commands, rng[, params, player_types, referee])`` MUTATES ``world`` in place and returns
+None.  It does, in rcssserver's order:
+
+1. the think-phase commands (rcssserver runs them as datagrams arrive, before its step): moves,
+   catches, tackles, kicks, turns, turn_necks, pointto, attentionto, change_focus, change_view,
+   say counts.  A player busy with a tackle, a foul charge or a kick (``*_cycles``) ignores body
+   commands, as rcssserver's ``M_command_done`` does.
+2. ``Stadium::step``: the dashes (``applyLegsEffect``), the countdowns (``resetCommandFlags``),
+   the arm's age; then by play mode: before_kick_off only commits angles and stops players;
+   the "stopped" modes (goal_l, offside_r, foul_charge_l, ...) move objects but keep the time
+   until the referee changes the mode; other modes move objects and advance ``time``;
+   time_over only counts stoppage time.  Movement (``MPObject::_inc``): acceleration clamped to
+   the max accel, velocity clamped to the max speed, angles committed, noise (uniform radius in
+   [0, rand * |v|], uniform direction), wind, goal posts, ``pos += vel``, ``vel *= decay``;
+   then collisions and the caught ball kept in front of its goalie.
+3. stamina, recovery, effort and capacity (``updateStamina``), catch ban and hear capacity.
+
+``params`` is a :class:`server.physics.params_view.PhysicsParams`, or a server-param object (then pass
+``player_types``), or omitted: then ``world.params`` (set by ``new_world(sp, types)``);
+``referee`` is optional: an object with any of ``kick_taken``,
+``failed_kick_taken``, ``tackle_taken``, ``failed_tackle_taken``, ``ball_caught``,
+``ball_punched``, ``ball_touched`` (each ``(world, slot, ...)``) and ``analyse(world)``, called
+where rcssserver calls its referees.  Every such event is also appended to ``world.events``
+(cleared at the start of each step) as a tuple ``(name, slot, ...)``.
+
+Randomness comes only from ``rng``; with the same seed a run repeats bit for bit.  Because numpy
+draws are vectorised the random stream is not rcssserver's; with every noise parameter at 0 the
+numbers are rcssserver's (see tests/test_physics_trace.py).
+
+Speed: the per-slot work (think-phase kinds, turn, turn_neck, dash, movement, collisions,
+stamina, countdowns, state reset) runs in small numba kernels (``cache=True``), each mirroring
+one rcssserver function; Python is left for what is rare or calls back (moves, catches, tackles,
+kicks, goal posts, referee calls).  Draws are made between kernels with ``rng.random`` (the
+doubles ``rng.uniform`` would scale), so the stream is what the vectorised numpy code drew
+(tests/test_physics_kernels.py).  :func:`warm_up` compiles or loads the kernels; init_weather
+calls it at server start.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+from numba import njit
+
+from server.physics import commands as C
+from server.physics.collisions import collisions, inc_ball, inc_players
+from server.physics.kick import _notify, goalie_catch, kick, tackle
+from server.physics.modes import MOVE_MODES, STOPPED_MOVING_MODES
+from server.physics.params_view import PhysicsParams, ensure_params
+from server.physics.stamina import apply_dash, update_stamina
+from server.physics.vecmath import DEG2RAD, RAD2DEG, bound, normalize_angle, normalize_rad
+from server.physics.world import (
+    DISCARD,
+    FOUL_CHARGED,
+    GOALIE,
+    KICK,
+    KICK_FAULT,
+    NUM_SLOTS,
+    RED_CARD,
+    SIDE_SIGN,
+    STAND,
+    TACKLE,
+    TACKLE_FAULT,
+    VIEW_HIGH,
+    YELLOW_CARD,
+    World,
+    enable_player,
+    recover_player,
+)
+
+__all__ = ["step", "apply_commands", "move_ball", "move_player", "recover", "PhysicsParams", "init_weather", "warm_up"]
+
+
+# ------------------------------------------------------------------ think phase
+
+def apply_commands(world: World, commands: C.Commands, rng: np.random.Generator,
+                   params: PhysicsParams, referee: Any = None) -> None:
+    """Run one think phase's commands (rcssserver runs them on arrival, before the step).
+
+    Dashes are only recorded by rcssserver's legs at this point; :func:`step` applies them.
+    """
+    sp = params.sp
+    active = world.active
+    kind = params.scratch_kind
+    counts = params.scratch_counts
+    present = _body_kinds(active, world.kick_cycles, world.tackle_cycles, world.foul_cycles,
+                          commands.kind, kind, counts)
+    order = commands.order
+    if order is None:
+        order = [int(s) for s in rng.permutation(NUM_SLOTS)]
+    body = world.body
+    if present & _IN_ORDER_KINDS:
+        body = world.body.copy()  # the turns below use the body angles from before these
+        body_rad = body * DEG2RAD
+        kinds = kind.tolist()
+        queued: dict[int, list[int]] = {C.MOVE: [], C.CATCH: [], C.TACKLE: [], C.KICK: []}
+        for s in order:
+            q = queued.get(kinds[s])
+            if q is not None:
+                q.append(s)
+        # move (before kick-off / after a goal, or the catching goalie in its free kick)
+        for s in queued[C.MOVE]:
+            _player_move(world, params, s, commands.arg1[s], commands.arg2[s], rng, referee)
+        for s in queued[C.CATCH]:
+            goalie_catch(world, params, s, float(commands.arg1[s]), body_rad, rng, referee)
+        for s in queued[C.TACKLE]:
+            tackle(world, params, s, float(commands.arg1[s]), bool(commands.foul[s]), body_rad,
+                   rng, referee)
+        if queued[C.KICK]:
+            k = np.array(queued[C.KICK], dtype=np.int64)
+            kick(world, params, k, commands.arg1[k], commands.arg2[k], body_rad, rng, referee)
+    if present & (1 << C.TURN):
+        tan = bool(int(getattr(sp, "team_actuator_noise", 0)))
+        r_l = float(sp.player_rand) * (float(sp.prand_factor_l) if tan else 1.0)
+        r_r = float(sp.player_rand) * (float(sp.prand_factor_r) if tan else 1.0)
+        draws = (counts[2 * C.TURN] if 2.0 * r_l >= 1e-10 else 0) + (
+            counts[2 * C.TURN + 1] if 2.0 * r_r >= 1e-10 else 0)
+        _turn_kernel(kind, commands.arg1, body, world.vel, world.ptype, world.body_next,
+                     world.turn_count, params.t_inertia_moment, float(sp.minmoment),
+                     float(sp.maxmoment), r_l, r_r, rng.random(draws) if draws else _EMPTY)
+    _turn_neck_kernel(active, commands.turn_neck_moment, world.neck, world.neck_next,
+                      world.turn_neck_count, float(sp.minneckmoment), float(sp.maxneckmoment),
+                      float(sp.minneckang) * DEG2RAD, float(sp.maxneckang) * DEG2RAD)
+    _apply_minor(world, commands, params, active)
+
+
+_EMPTY = np.zeros(0)
+_TURN = C.TURN
+_POINT_NONE = C.POINT_NONE
+_ATTENTION_NONE = C.ATTENTION_NONE
+_IN_ORDER_KINDS = (1 << C.MOVE) | (1 << C.CATCH) | (1 << C.TACKLE) | (1 << C.KICK)
+
+
+@njit(cache=True)
+def _body_kinds(active, kick_cycles, tackle_cycles, foul_cycles, sent, kind, counts):  # pragma: no cover
+    """``Player::M_command_done`` / busy checks: the body command each slot executes (none for
+    a disabled player or one busy with a tackle, a foul charge or a kick) into ``kind``; per
+    (kind, side) counts into ``counts``; returns the bit set of kinds present."""
+    counts[:] = 0
+    present = 0
+    half = active.shape[0] // 2
+    for s in range(active.shape[0]):
+        k = sent[s]
+        if not active[s] or tackle_cycles[s] > 0 or foul_cycles[s] > 0 or kick_cycles[s] > 0:
+            k = 0
+        kind[s] = k
+        present |= 1 << k
+        counts[2 * k + (0 if s < half else 1)] += 1
+    return present
+
+
+@njit(cache=True)
+def _turn_kernel(kind, moment, body, vel, ptype, body_next, turn_count, t_inertia, minmoment,
+                 maxmoment, rand_l, rand_r, u):  # pragma: no cover
+    """``Player::turn``: moment * (1 + drand(-rand, rand)) / (1 + inertia_moment * speed), from
+    the uniform draws ``u`` (one per turning player with a nonzero rand, in slot order)."""
+    half = kind.shape[0] // 2
+    k = 0
+    for s in range(kind.shape[0]):
+        if kind[s] != _TURN:
+            continue
+        m = bound(moment[s], minmoment, maxmoment) * DEG2RAD
+        speed = math.sqrt(vel[s, 0] * vel[s, 0] + vel[s, 1] * vel[s, 1])
+        r = rand_l if s < half else rand_r
+        noise = 0.0
+        if 2.0 * r >= 1e-10:
+            noise = -r + (r - -r) * u[k]
+            k += 1
+        inertia = t_inertia[ptype[s]]
+        turned = body[s] * DEG2RAD + (1.0 + noise) * m / (1.0 + inertia * speed)
+        body_next[s] = normalize_angle(turned) * RAD2DEG
+        turn_count[s] += 1
+
+
+@njit(cache=True)
+def _turn_neck_kernel(active, moment, neck, neck_next, turn_neck_count, minneckmoment,
+                      maxneckmoment, minneckang, maxneckang):  # pragma: no cover
+    """``Player::turn_neck``: the neck angle plus the clamped moment, clamped to the neck range
+    (angles in radians; NaN moment = no turn_neck sent)."""
+    for s in range(active.shape[0]):
+        if not active[s] or np.isnan(moment[s]):
+            continue
+        mom = bound(moment[s], minneckmoment, maxneckmoment) * DEG2RAD
+        neck_next[s] = bound(neck[s] * DEG2RAD + mom, minneckang, maxneckang) * RAD2DEG
+        turn_neck_count[s] += 1
+
+
+def _visible_angle(sp: Any, width: int, synch: bool) -> float:
+    base = float(sp.visible_angle) * DEG2RAD
+    if synch:
+        return base * ((2.0, 4.0, 6.0)[width] / 3.0)
+    return base * (0.5, 1.0, 2.0)[width]
+
+
+def _apply_minor(world: World, commands: C.Commands, params: PhysicsParams,
+                 active: np.ndarray) -> None:
+    """pointto, attentionto, change_focus, change_view and say counts."""
+    sp = params.sp
+    present = _minor_kinds(active, commands.say, world.say_count, commands.point,
+                           commands.attention, commands.focus_moment_dist, commands.view_width)
+    if not present:
+        return
+    for s in np.flatnonzero(active & (commands.point != C.POINT_NONE)):
+        movable = world.arm_timer[s] >= int(sp.point_to_ban)
+        if not movable:
+            continue
+        if commands.point[s] == C.POINT_OFF:
+            world.arm_dest[s] = 0.0
+            world.arm_timer[s] = int(sp.point_to_duration)
+        else:
+            ori = (world.body[s] + world.neck[s]) * DEG2RAD
+            d = float(commands.point_dist[s])
+            a = float(commands.point_dir[s]) * DEG2RAD
+            rx, ry = d * math.cos(a), d * math.sin(a)
+            c, sn = math.cos(ori), math.sin(ori)
+            world.arm_dest[s] = (world.pos[s, 0] + rx * c - ry * sn, world.pos[s, 1] + rx * sn + ry * c)
+            world.arm_timer[s] = 0
+        world.arm_count[s] += 1
+    for s in np.flatnonzero(active & (commands.attention != C.ATTENTION_NONE)):
+        target = int(commands.attention[s])
+        if target == C.ATTENTION_OFF:
+            world.focus_target[s] = -1
+            world.focus_count[s] += 1
+        elif target != s and 0 <= target < NUM_SLOTS and world.active[target]:
+            world.focus_target[s] = target
+            world.focus_count[s] += 1
+    for s in np.flatnonzero(active & ~np.isnan(commands.focus_moment_dist)):
+        half = _visible_angle(sp, int(world.view_width[s]), bool(world.synch_see[s])) * 0.5
+        world.focus_dist[s] = min(max(world.focus_dist[s] + commands.focus_moment_dist[s], 0.0), 40.0)
+        d = float(normalize_rad(world.focus_dir[s] * DEG2RAD + commands.focus_moment_dir[s] * DEG2RAD))
+        world.focus_dir[s] = min(max(d, -half), half) * RAD2DEG
+        world.change_focus_count[s] += 1
+    for s in np.flatnonzero(active & (commands.view_width >= 0)):
+        width, quality = int(commands.view_width[s]), int(commands.view_quality[s])
+        synch = bool(world.synch_see[s])
+        if quality >= 0:
+            # rcssserver: a synch_see client may not choose low quality
+            if synch and quality != VIEW_HIGH:
+                continue
+            world.view_width[s] = width
+            world.view_quality[s] = quality
+        else:
+            world.view_width[s] = width
+            world.view_quality[s] = VIEW_HIGH
+            half = _visible_angle(sp, width, synch) * 0.5
+            world.focus_dir[s] = min(max(world.focus_dir[s] * DEG2RAD, -half), half) * RAD2DEG
+        world.change_view_count[s] += 1
+
+
+@njit(cache=True)
+def _minor_kinds(active, say, say_count, point, attention, focus_dist, view_width):  # pragma: no cover
+    """Adds the accepted say messages to each enabled player's count, and tells whether any
+    enabled player sent a pointto, attentionto, change_focus or change_view."""
+    present = False
+    for s in range(active.shape[0]):
+        if not active[s]:
+            continue
+        say_count[s] += say[s]
+        if (point[s] != _POINT_NONE or attention[s] != _ATTENTION_NONE
+                or not np.isnan(focus_dist[s]) or view_width[s] >= 0):
+            present = True
+    return present
+
+
+def _player_move(world: World, params: PhysicsParams, s: int, x: float, y: float,
+                 rng: np.random.Generator, referee: Any) -> None:
+    """``Player::move``: only before kick-off, after a goal, or by the goalie holding the ball
+    in its free kick (at most goalie_max_moves times)."""
+    sp = params.sp
+    side = SIDE_SIGN[s]
+    if world.play_mode in MOVE_MODES:
+        world.pos[s] = (x * side, y * side)
+        collisions(world, params, rng, referee)
+    elif world.play_mode in ("free_kick_l", "free_kick_r") and world.ball_catcher == s:
+        gmm = int(sp.goalie_max_moves)
+        if gmm < 0 or world.goalie_moves_since_catch[s] < gmm:
+            world.pos[s] = (x * side, y * side)
+            world.goalie_moves_since_catch[s] += 1
+        else:
+            world.events.append(("too_many_moves", s))
+    else:
+        return
+    world.move_count[s] += 1
+
+
+# ------------------------------------------------------------------ step
+
+def step(world: World, commands: C.Commands | None, rng: np.random.Generator,
+         params: PhysicsParams | Any = None, player_types: Sequence[Any] | None = None,
+         referee: Any = None, *, move_objects: bool | None = None,
+         commands_applied: bool = False) -> None:
+    """Advance ``world`` by one simulation cycle in place (see the module docstring).
+
+    With ``move_objects`` left at None the step is all of ``Stadium::step``, play-mode branch,
+    ``time`` and ``stoppage_time`` included.  A caller that runs the play-mode branch itself
+    passes ``move_objects=True/False``: then this does commands, dashes, countdowns, the
+    movement (or, when False before kick-off, rcssserver's turnMovableObjects), stamina and
+    state reset, and leaves ``time``, ``stoppage_time`` and the ball catcher to the caller.
+    ``params`` defaults to ``world.params`` (set by ``new_world``). ``commands_applied`` says
+    the caller ran :func:`apply_commands` already, at the end of the think phase (as
+    rcssserver runs them on arrival, a ``see`` sent between the think phase and the step shows
+    a goalie's catch or a player's move); the dashes are still applied here.
+    """
+    params = ensure_params(params, player_types, world)
+    if commands is None:
+        commands = C.Commands(order=list(range(NUM_SLOTS)))
+    if not commands_applied:
+        world.events = []
+        apply_commands(world, commands, rng, params, referee)
+
+    # Stadium::step: dashes, countdowns, arm age
+    apply_dash(world, params, commands.leg_kind, commands.leg_power, commands.leg_dir, rng)
+    _countdowns(world.kick_cycles, world.dash_cycles, world.tackle_cycles, world.foul_cycles,
+                world.arm_timer)
+
+    pm = world.play_mode
+    if move_objects is not None:
+        if move_objects:
+            _move_objects(world, params, rng, referee)
+        elif pm == "before_kick_off":
+            _turn_objects(world)
+    elif pm == "before_kick_off":
+        _turn_objects(world)
+        world.stoppage_time += 1
+        _notify(referee, "analyse", world)
+    elif pm in STOPPED_MOVING_MODES:
+        world.ball_catcher = -1
+        _move_objects(world, params, rng, referee)
+        world.stoppage_time += 1
+        _notify(referee, "analyse", world)
+        if world.play_mode != pm:
+            world.time += 1
+            world.stoppage_time = 0
+    elif pm != "time_over":
+        _move_objects(world, params, rng, referee)
+        world.time += 1
+        world.stoppage_time = 0
+        _notify(referee, "analyse", world)
+    else:
+        world.stoppage_time += 1
+
+    update_stamina(world, params)
+
+    _reset_state(world.state, world.shown_state, world.kick_cycles, world.tackle_cycles,
+                 world.foul_cycles)
+
+
+@njit(cache=True)
+def _countdowns(kick_cycles, dash_cycles, tackle_cycles, foul_cycles, arm_timer):  # pragma: no cover
+    """``Player::resetCommandFlags`` countdowns (kick and dash run down to -1, tackle and foul
+    to 0) and ``Arm::incTime``, for every slot."""
+    for s in range(kick_cycles.shape[0]):
+        if kick_cycles[s] >= 0:
+            kick_cycles[s] -= 1
+        if dash_cycles[s] >= 0:
+            dash_cycles[s] -= 1
+        if tackle_cycles[s] > 0:
+            tackle_cycles[s] -= 1
+        if foul_cycles[s] > 0:
+            foul_cycles[s] -= 1
+        arm_timer[s] += 1
+
+
+_KEEP = STAND | GOALIE | DISCARD | YELLOW_CARD | RED_CARD
+
+
+@njit(cache=True)
+def _reset_state(state, shown_state, kick_cycles, tackle_cycles, foul_cycles):  # pragma: no cover
+    """``Player::resetState``: the step's state bits are kept for the monitor (shown_state), then
+    the transient ones are cleared unless their action still runs."""
+    for s in range(state.shape[0]):
+        shown_state[s] = state[s]
+        keep = _KEEP
+        if kick_cycles[s] > 0:
+            keep |= KICK | KICK_FAULT
+        if tackle_cycles[s] > 0:
+            keep |= TACKLE | TACKLE_FAULT
+        if foul_cycles[s] > 0:
+            keep |= FOUL_CHARGED
+        state[s] &= keep
+
+
+def _turn_objects(world: World) -> None:
+    """``Stadium::turnMovableObjects`` (before kick-off): commit angles, players stop."""
+    world.body[:] = world.body_next
+    world.neck[:] = world.neck_next
+    world.vel[:] = 0.0
+    world.accel[:] = 0.0
+
+
+def _move_objects(world: World, params: PhysicsParams, rng: np.random.Generator,
+                 referee: Any = None) -> None:
+    """``Stadium::incMovableObjects``: every enabled player and the ball moves, then
+    collisions, then a caught ball is put in front of its goalie."""
+    inc_players(world, params, rng)
+    inc_ball(world, params, rng)
+
+    collisions(world, params, rng, referee)
+    c = world.ball_catcher
+    if c >= 0:
+        r = params.t_player_size[world.ptype[c]] + float(params.sp.ball_size)
+        a = world.body[c] * DEG2RAD
+        world.ball_pos = world.pos[c] + np.array([r * math.cos(a), r * math.sin(a)])
+
+
+# ------------------------------------------------------------------ trainer and setup
+
+def init_weather(world: World, sp: Any, rng: np.random.Generator) -> None:
+    """``Weather::init``: no wind (wind_none), a random wind (wind_random), or wind_force at
+    wind_dir with wind_rand."""
+    if int(sp.wind_none):
+        world.wind_vector = np.zeros(2)
+        world.wind_rand = 0.0
+    elif int(sp.wind_random):
+        r, a = rng.uniform(0.0, 100.0), rng.uniform(-np.pi, np.pi)
+        world.wind_vector = np.array([r * math.cos(a), r * math.sin(a)])
+        world.wind_rand = float(rng.uniform(0.0, 0.5))
+    else:
+        a = float(sp.wind_dir) * DEG2RAD
+        f = float(sp.wind_force)
+        world.wind_vector = np.array([f * math.cos(a), f * math.sin(a)])
+        world.wind_rand = float(sp.wind_rand)
+    if isinstance(world.params, PhysicsParams):
+        warm_up(world.params)
+
+
+def warm_up(params: PhysicsParams) -> None:
+    """Compile (or load from numba's cache) the step's kernels now, on a throwaway world with
+    its own Generator, rather than at the first cycle (a fresh install compiles for seconds).
+    Called by :func:`init_weather`, which the server runs at start."""
+    w = World()
+    for s in range(NUM_SLOTS):
+        enable_player(w, s, params.sp, params.types, goalie=s % 11 == 0)
+        w.pos[s] = (0.3 * (s % 5), 0.3 * (s // 5))
+    w.play_mode = "play_on"
+    cmds = C.Commands(order=list(range(NUM_SLOTS)))
+    for s in range(NUM_SLOTS):
+        if s % 3 == 0:
+            cmds.dash(s, 50.0, 10.0)
+        elif s % 3 == 1:
+            cmds.turn(s, 30.0)
+        else:
+            cmds.kick(s, 50.0, 10.0)
+        cmds.turn_neck(s, 10.0)
+    rng = np.random.default_rng(0)
+    step(w, cmds, rng, params)
+    step(w, None, rng, params)
+
+
+def move_ball(world: World, x: float, y: float, vx: float = 0.0, vy: float = 0.0,
+              *_unused: Any) -> None:
+    """Trainer ``(move (ball) x y [dir vx vy])``: frees a caught ball, puts the ball there with
+    that velocity and no acceleration.  rcssserver resolves no collision here (extra
+    positional arguments, e.g. params and rng, are accepted and ignored)."""
+    world.ball_catcher = -1
+    world.ball_pos = np.array([float(x), float(y)])
+    world.ball_vel = np.array([float(vx), float(vy)])
+    world.ball_accel = np.zeros(2)
+
+
+def move_player(world: World, slot: int, x: float, y: float, body: float | None = None,
+                vel: tuple[float, float] | float | None = None,
+                params: PhysicsParams | float | Any = None,
+                player_types: Sequence[Any] | None = None,
+                rng: np.random.Generator | None = None, referee: Any = None) -> None:
+    """Trainer ``(move (player T U) x y [body [vx vy]])`` (``Stadium::movePlayer``): body in
+    degrees (clamped to minmoment..maxmoment), velocity kept unless given; then collisions are
+    resolved at once (a player put exactly on the ball is pushed off it in a random direction
+    and gets a ball collision in its next sense_body).  ``move_player(world, slot, x, y, body,
+    vx, vy)`` (velocity as two numbers, the world's own params) is accepted too."""
+    if isinstance(vel, (int, float)) and isinstance(params, (int, float)):
+        vel, params = (float(vel), float(params)), None
+    params = ensure_params(params, player_types, world)
+    sp = params.sp
+    world.pos[slot] = (float(x), float(y))
+    if body is not None:
+        b = min(max(float(body), float(sp.minmoment)), float(sp.maxmoment)) * DEG2RAD
+        world.body[slot] = b * RAD2DEG
+    # Player::place sets the committed and the uncommitted body angle alike
+    world.body_next[slot] = world.body[slot]
+    if vel is not None:
+        world.vel[slot] = (float(vel[0]), float(vel[1]))
+    collisions(world, params, rng if rng is not None else np.random.default_rng(0), referee)
+
+
+def recover(world: World, params: PhysicsParams | Any = None,
+            player_types: Sequence[Any] | None = None) -> None:
+    """Trainer ``(recover)``: stamina, recovery, effort, capacity and hear capacity of every
+    enabled player back to full (``Player::recoverAll``)."""
+    params = ensure_params(params, player_types, world)
+    idx = np.flatnonzero(world.active)
+    if idx.size:
+        recover_player(world, idx, params.sp, params.types)

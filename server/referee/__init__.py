@@ -1,0 +1,1 @@
+"""The referees, one module per rcssserver referee, called in rcssserver's order."""
