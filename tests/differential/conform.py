@@ -1,0 +1,92 @@
+"""``make conform``: replay every stored rcssserver reference against ``rolesoccer-server``.
+
+Prints one line per scenario with a mismatch (and its first differences), then the summary
+``N scenarios, M values compared, K mismatched``; exits 1 on any mismatch, on a stale reference
+(the scenario changed since its capture) or on a scenario without a reference.
+
+    python -m tests.differential.conform [-v] [--server CMD] [name ...]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import shlex
+import sys
+from concurrent.futures import ThreadPoolExecutor
+
+from tests.differential import store
+from tests.differential.compare import Result, compare
+from tests.differential.runner import ScenarioError, our_server_command, play, schedule_signature
+from tests.differential.scenarios import ALL, BY_NAME
+
+SEED = 1
+# Runs until our server's lcm clock stands where rcssserver's stood (runner.schedule_signature):
+# each run lands on one of three phases: the first one almost always on a quiet machine.
+ATTEMPTS = 12
+
+
+def check(name: str, command: list[str] | None = None) -> Result:
+    """Play scenario ``name`` on our server (or ``command``) and compare it with its reference."""
+    sc = BY_NAME[name]
+    ref = store.load(name)
+    res = Result()
+    if ref.get("fingerprint") != store.fingerprint(sc):
+        res.mismatched = 1
+        res.mismatches = ["stale reference: the scenario changed since capture; make capture"]
+        return res
+    want = schedule_signature(ref["runs"][0])
+    for _ in range(ATTEMPTS):
+        try:
+            ours = play(sc, command or our_server_command(), seed=SEED)
+        except ScenarioError as e:
+            res.mismatched = 1
+            res.mismatches = [f"run failed: {e}"]
+            return res
+        if schedule_signature(ours) == want:
+            break
+    return compare(ref["runs"], ours, period=sc.get("period"))
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("-v", "--verbose", action="store_true", help="list every scenario")
+    ap.add_argument("--server", help="server command to check instead of ours")
+    ap.add_argument("--show", type=int, default=8, help="differences shown per scenario")
+    ap.add_argument("-j", "--jobs", type=int, default=min(2, os.cpu_count() or 1),
+                    help="scenarios played at once (default: 2, or 1 on one core)")
+    ap.add_argument("--list", action="store_true", help="print the scenarios as a Markdown table")
+    ap.add_argument("names", nargs="*")
+    args = ap.parse_args(argv)
+    if args.list:
+        print("| scenario | covers |\n|---|---|")
+        for s in ALL:
+            print(f"| `{s['name']}` | {s['covers']} |")
+        return 0
+    names = args.names or [s["name"] for s in ALL]
+    command = shlex.split(args.server) if args.server else None
+    total = Result()
+    missing = [n for n in names if n not in BY_NAME or not store.path_of(n).exists()]
+    # scenarios are independent (each has its own server on its own ports): run a few at once
+    pool = ThreadPoolExecutor(max_workers=max(1, args.jobs))
+    futures = {n: pool.submit(check, n, command) for n in names if n not in missing}
+    for name in names:
+        if name in missing:
+            print(f"{name}: no reference (make capture RCSSSERVER=...)")
+            continue
+        res = futures[name].result()
+        total.compared += res.compared
+        total.mismatched += res.mismatched
+        if res.mismatched or args.verbose:
+            print(f"{name}: {res.compared} compared, {res.mismatched} mismatched"
+                  f" ({res.near} at the last digit, {res.random_series} random series)")
+            for m in res.mismatches[: args.show]:
+                print(f"    {m}")
+    pool.shutdown()
+    print(f"{len(names) - len(missing)} scenarios, {total.compared} values compared, "
+          f"{total.mismatched} mismatched", flush=True)
+    return 1 if total.mismatched or missing else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
