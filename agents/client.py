@@ -7,22 +7,31 @@ its commands and ``(done)``, in real time it acts when ``sense_body`` arrives; a
 survive what real servers send: unknown heads, ``(error ...)`` replies, a server that is not
 there yet (retry the ``init``, then fail with a clear message) or one that stops answering
 (exit cleanly after a timeout). The brain is an :class:`Agent`; it never sees a socket.
+
+A client process also has to stop well however it is stopped: SIGINT, SIGTERM and SIGHUP (what a
+terminal, ``timeout``, systemd or an experiment runner send) and the death of the runner that
+started it all end the run the same way, through ``Agent.on_close``, so a learner writes its
+Q-tables and the trainer its CSV before the process exits (:class:`ClientStopped`).
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import logging
+import math
 import os
+import signal
 import socket as _stdsocket
+import threading
 from dataclasses import dataclass
 
 import trio
 
 from agents.sensors import parse_datagram
 
-__all__ = ["Agent", "ClientError", "Connection", "run_agent", "add_connection_arguments",
-           "connection_options"]
+__all__ = ["Agent", "ClientError", "ClientStopped", "Connection", "run_agent",
+           "add_connection_arguments", "connection_options"]
 
 log = logging.getLogger("rolesoccer.client")
 
@@ -32,6 +41,15 @@ MAX_DATAGRAM = 8192
 
 class ClientError(RuntimeError):
     """A failure a user should read in one line (no server, server went silent...)."""
+
+
+class ClientStopped(Exception):
+    """The run was stopped from outside (SIGTERM, SIGHUP, or the parent process died) after
+    ``Agent.on_close`` ran; ``status`` is the exit status to return (128 + the signal)."""
+
+    def __init__(self, reason: str, status: int) -> None:
+        super().__init__(reason)
+        self.status = status
 
 
 class Connection:
@@ -165,18 +183,76 @@ class Agent:
 
 async def run_agent(agent: Agent, host: str, port: int, *, timeout: float = 10.0,
                     init_attempts: int = 10, init_wait: float = 0.5,
-                    ready_file: str | None = None) -> ClientStats:
+                    ready_file: str | None = None, after_file: str | None = None,
+                    parent_pid: int | None = None, stop_signals: bool = False) -> ClientStats:
     """Connect ``agent`` to the server and drive it until it finishes.
 
     Raises :class:`ClientError` (after ``agent.on_close``) if the server cannot be reached or
     stops sending for ``timeout`` seconds. ``ready_file``, if given, is written with the init
-    reply once connected: the experiment runner waits for it to start clients in order (the
-    first team to connect plays on the left).
+    reply once connected; ``after_file`` makes the client wait for another client's ready file
+    before it connects: the experiment runner starts its clients at once but has them connect
+    in order (the first team to connect plays on the left).
+
+    ``stop_signals`` (a client process, from the main thread): SIGTERM and SIGHUP stop the run
+    as SIGINT does. ``parent_pid``: stop when that process is no longer this one's parent (the
+    runner died). Either way ``agent.on_close`` runs, then :class:`ClientStopped` is raised.
     """
+    drive = (agent, host, port, timeout, init_attempts, init_wait, ready_file, after_file)
+    if not (stop_signals or parent_pid):
+        return await _drive(*drive)
+    stopped: list[ClientStopped] = []
+    try:
+        async with trio.open_nursery() as nursery:
+            nursery.start_soon(_watch_stop, nursery.cancel_scope, stopped,
+                               stop_signals and threading.current_thread() is threading.main_thread(),
+                               parent_pid)
+            try:
+                stats = await _drive(*drive)
+            finally:
+                nursery.cancel_scope.cancel()
+    except BaseExceptionGroup as group:  # the nursery wraps what the run raised: unwrap it
+        if len(group.exceptions) == 1:
+            raise group.exceptions[0] from None
+        raise
+    if stopped:
+        raise stopped[0]
+    return stats
+
+
+async def _watch_stop(scope: trio.CancelScope, stopped: list[ClientStopped], signals: bool,
+                      parent_pid: int | None) -> None:
+    """Cancel the run on SIGTERM/SIGHUP or when the parent is gone (checked every 0.25 s)."""
+
+    def stop(why: str, status: int) -> None:
+        stopped.append(ClientStopped(why, status))
+        scope.cancel()
+
+    with (trio.open_signal_receiver(signal.SIGTERM, signal.SIGHUP) if signals
+          else contextlib.nullcontext()) as received:
+        it = received.__aiter__() if received is not None else None
+        while True:
+            with trio.move_on_after(0.25 if parent_pid else math.inf):
+                if it is None:
+                    await trio.sleep_forever()
+                signum = await it.__anext__()
+                return stop(f"stopped by {signal.Signals(signum).name}", 128 + int(signum))
+            if parent_pid and os.getppid() != parent_pid:
+                return stop("the process that started this one is gone", 128 + signal.SIGHUP)
+
+
+async def _drive(agent: Agent, host: str, port: int, timeout: float, init_attempts: int,
+                 init_wait: float, ready_file: str | None,
+                 after_file: str | None) -> ClientStats:
     conn = Connection(host, port)
     stats = ClientStats()
     reason = "finished"
     try:
+        if after_file:
+            with trio.move_on_after(120.0) as waited:
+                while not os.path.exists(after_file):
+                    await trio.sleep(0.01)
+            if waited.cancelled_caught:
+                raise ClientError(f"{after_file} did not appear within 120 s")
         reply = await conn.open(agent.init_message(), attempts=init_attempts, wait=init_wait)
         for head, rec in parse_datagram(reply):
             if head == "error":
@@ -248,9 +324,13 @@ def add_connection_arguments(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--connect-wait", type=float, default=5.0,
                     help="seconds to keep retrying init while no server answers (default 5)")
     ap.add_argument("--ready-file", default=None, help=argparse.SUPPRESS)
+    ap.add_argument("--after", default=None, help=argparse.SUPPRESS)
+    ap.add_argument("--parent-pid", type=int, default=None, help=argparse.SUPPRESS)
 
 
 def connection_options(args: argparse.Namespace) -> dict:
+    """run_agent's keywords for a client process: SIGTERM/SIGHUP stop it as Ctrl-C does."""
     wait = 0.25
     return {"init_attempts": max(1, int(args.connect_wait / wait)), "init_wait": wait,
-            "ready_file": args.ready_file}
+            "ready_file": args.ready_file, "after_file": args.after,
+            "parent_pid": args.parent_pid, "stop_signals": True}

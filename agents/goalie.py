@@ -23,7 +23,13 @@ import sys
 
 import trio
 
-from agents.client import ClientError, add_connection_arguments, connection_options, run_agent
+from agents.client import (
+    ClientError,
+    ClientStopped,
+    add_connection_arguments,
+    connection_options,
+    run_agent,
+)
 from agents.passing.announce import TRAINER_SENDERS
 from agents.passing.announce import read as read_announcement
 from agents.player import SoccerAgent
@@ -138,6 +144,9 @@ def run(args: argparse.Namespace) -> int:
     except ClientError as e:
         print(f"rolesoccer goalie: {e}", file=sys.stderr)
         return 1
+    except ClientStopped as e:
+        print(f"rolesoccer goalie: {e}", file=sys.stderr)
+        return e.status
     except KeyboardInterrupt:
         return 130
     return 0

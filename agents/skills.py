@@ -179,23 +179,33 @@ class RunToOpen(MetaAction):
 
     The target is ``advance`` metres from the ball along the ball-goal line, then ``lateral``
     metres off that line towards ``side`` (+1: the side the agent started on, -1: the other).
-    The agent turns and dashes there; the action ends within ``arrive`` metres of the target
-    (with a last turn to face the ball so it stays in view) or after ``n`` dashes.
+    The agent turns and dashes there, and once within ``arrive`` metres of the target holds
+    it, turning to face the ball; the action ends after ``n`` cycles.
+
+    The defaults (10 m along, 7.5 m off: 12.5 m from the ball) put the open player in the
+    middle of the task-1 state's third distance slice (10-15 m), the slice the task-1 reward
+    asks of the receiver (the thesis's "distance(other) > 2", read as slice index above 2:
+    farther than 10 m). An open point exactly 10 m away, as before, left the reward to the
+    noise of each agent's estimate.
     """
 
     name = "runToOpen"
+    ADVANCE = 10.0
+    LATERAL = 7.5
 
-    def __init__(self, side: int, n: int = 10, advance: float = 8.0, lateral: float = 6.0,
-                 arrive: float = 1.0) -> None:
+    def __init__(self, side: int, n: int = 10, advance: float = ADVANCE,
+                 lateral: float = LATERAL, arrive: float = 1.0, sweep: float = 45.0) -> None:
         super().__init__()
         self.side = 1 if side >= 0 else -1
         self.n = n
         self.advance = advance
         self.lateral = lateral
         self.arrive = arrive
+        self.sweep = sweep
         self.dashes = 0
 
-    def target(self, wm: WorldModel) -> tuple[float, float]:
+    def open_point(self, wm: WorldModel) -> tuple[float, float]:
+        """The open spot: ``advance`` m along the ball-goal line, ``lateral`` m off it."""
         gx, gy = wm.attack_goal()
         bx, by = wm.ball.x, wm.ball.y
         dx, dy = gx - bx, gy - by
@@ -208,17 +218,38 @@ class RunToOpen(MetaAction):
         ty = by + uy * adv + py * self.lateral
         return tx, ty
 
+    def target(self, wm: WorldModel) -> tuple[float, float]:
+        """Where to run this cycle: the open spot, or a point on its circle around the ball.
+
+        Seen from the ball, an agent more than ``sweep`` degrees away from the open spot runs
+        to the point at the open spot's distance from the ball, ``sweep`` degrees round
+        from its own bearing towards the spot's. So it first leaves the ball's neighbourhood
+        (the quickest way to be open) and then circles at that distance, instead of cutting
+        past the ball on a straight line (where it would not be open on the way).
+        """
+        tx, ty = self.open_point(wm)
+        bx, by = wm.ball.x, wm.ball.y
+        radius = math.hypot(tx - bx, ty - by)
+        spot = math.degrees(math.atan2(ty - by, tx - bx))
+        if math.hypot(wm.x - bx, wm.y - by) < 1e-6:
+            return tx, ty
+        own = math.degrees(math.atan2(wm.y - by, wm.x - bx))
+        delta = norm_angle(spot - own)
+        if abs(delta) <= self.sweep:
+            return tx, ty
+        a = math.radians(own + math.copysign(self.sweep, delta))
+        return bx + radius * math.cos(a), by + radius * math.sin(a)
+
     def _step(self, wm: WorldModel) -> str | None:
         if self.dashes >= self.n:
             return None
+        self.dashes += 1
         tx, ty = self.target(wm)
         if wm.dist_to(tx, ty) <= self.arrive:
-            ang = wm.dir_to(wm.ball.x, wm.ball.y)
-            if self.cycles == 0 or abs(ang) < 20.0:
-                return None
-            self.dashes = self.n  # one last turn, then done
-            return turn_command(wm, ang)
-        self.dashes += 1
+            # open: hold the spot facing the ball for the rest of the n cycles. Ending on
+            # arrival instead made a decision every cycle (or several in one cycle) once there,
+            # each a chance to leave the spot while the teammate takes the ball
+            return turn_command(wm, wm.dir_to(wm.ball.x, wm.ball.y))
         return go_to(wm, tx, ty)
 
 

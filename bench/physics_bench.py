@@ -1,4 +1,4 @@
-"""Benchmark: microseconds per ``server.physics.step`` with 22 players and the ball.
+"""Benchmark: microseconds per ``server.physics.step.step`` with 22 players and the ball.
 
 ``run()`` is called by the bench harness (``python -m bench``); the file also runs alone:
 ``python bench/physics_bench.py``.  Scenarios: all players dashing (rcssserver's own throughput
@@ -22,10 +22,10 @@ if __package__ in (None, ""):
 
 from protocol.params import player_params, server_params  # noqa: E402
 from protocol.player_types import generate  # noqa: E402
-from server import physics  # noqa: E402
-from server.commands import Commands  # noqa: E402
-from server.params_view import PhysicsParams  # noqa: E402
-from server.world import NUM_SLOTS, enable_player, new_world  # noqa: E402
+from server.physics import step as physics  # noqa: E402
+from server.physics.commands import Commands  # noqa: E402
+from server.physics.params_view import PhysicsParams  # noqa: E402
+from server.physics.world import NUM_SLOTS, enable_player, new_world  # noqa: E402
 
 
 def _world(params: PhysicsParams, spread: float, seed: int):

@@ -14,9 +14,9 @@ import numpy as np
 
 from protocol.params import server_params
 from protocol.player_types import default_type
-from server.body_sensor import sense_body_message, sense_body_messages
-from server.vision import see_message, see_messages_world
-from server.world import enable_player, new_world
+from server.physics.world import enable_player, new_world
+from server.sensors.body_sensor import sense_body_message, sense_body_messages
+from server.sensors.vision import see_message, see_messages_world
 
 
 def _world(seed: int = 0):

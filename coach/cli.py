@@ -96,6 +96,12 @@ COMMANDS: dict[str, Command] = {
     "goalie": _client_command("agents.goalie", "start the 2 vs 1 goalie"),
     "trainer": _client_command("coach.trainer", "start the 2 vs 1 passing trainer"),
     "demo": _client_command("coach.demo", "train both thesis experiments briefly, write a report"),
+    "plot": _client_command("coach.plots.command", "figures from saved runs: policy maps, the "
+                            "thesis-vs-ours table"),
+    "sweep": _client_command("coach.sweep", "run a grid of train runs (process pool or Ray), "
+                                            "tabulate the mean and 95 percent interval over seeds"),
+    "monitor": _client_command("coach.monitor.watch", "watch a soccer server live in a browser"),
+    "replay": _client_command("coach.monitor.replay", "replay a game log (.rcg, JSON) in a browser"),
 }
 
 

@@ -22,14 +22,19 @@ task 2 when the still teammate has (the pass arrived). The end is said at cycle 
 layout is placed at T+1 while every player is paused, so no command of the old episode can act
 on the new one; this is what makes a seeded synch-mode run repeatable.
 
-``rolesoccer trainer --host H --port P ...`` runs one by hand (see :func:`main`).
+``rolesoccer trainer --host H --port P ...`` runs one by hand (see :func:`main`). ``--state``
+names where its random state and episode count are written when it stops (however it stops);
+``--resume`` reads such a file, numbers episodes on from it and appends to the CSV, so a run
+cut into segments (checkpoints) lays out exactly the episodes an unbroken one would.
 """
 
 from __future__ import annotations
 
 import argparse
 import csv
+import json
 import math
+import os
 import sys
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -40,6 +45,7 @@ import trio
 from agents.client import (
     Agent,
     ClientError,
+    ClientStopped,
     add_connection_arguments,
     connection_options,
     run_agent,
@@ -81,6 +87,10 @@ class TrainerConfig:
     goal_half_width: float = 7.01
     kickable_area: float = 1.085
     out_csv: Path | None = None
+    #: where the random state and episode count go when the trainer stops
+    state_out: Path | None = None
+    #: a state file written by an earlier trainer: go on from it, appending to the CSV
+    resume: Path | None = None
     version: int = 15
     extra: dict = field(default_factory=dict)
 
@@ -106,11 +116,20 @@ class PassingTrainer(Agent):
         self.finish_wait = 0
         self._csv_file = None
         self._csv = None
+        if cfg.resume is not None:
+            state = json.loads(cfg.resume.read_text())
+            if state["design"] != cfg.design:
+                raise ValueError(f"{cfg.resume}: a {state['design']}-design trainer state")
+            self.rng.bit_generator.state = state["rng"]
+            self.episode = int(state["episode"])
         if cfg.out_csv is not None:
             cfg.out_csv.parent.mkdir(parents=True, exist_ok=True)
-            self._csv_file = open(cfg.out_csv, "w", newline="")  # noqa: SIM115
+            append = (cfg.resume is not None and cfg.out_csv.exists()
+                      and cfg.out_csv.stat().st_size > 0)
+            self._csv_file = open(cfg.out_csv, "a" if append else "w", newline="")  # noqa: SIM115
             self._csv = csv.DictWriter(self._csv_file, fieldnames=EPISODE_FIELDS)
-            self._csv.writeheader()
+            if not append:
+                self._csv.writeheader()
             self._csv_file.flush()
 
     # ---------------------------------------------------------------- protocol hooks
@@ -135,6 +154,18 @@ class PassingTrainer(Agent):
         if self._csv_file is not None:
             self._csv_file.close()
             self._csv_file = None
+        self.save_state()
+
+    def save_state(self) -> None:
+        """The random state and the episode count, written then renamed (never half a file)."""
+        path = self.cfg.state_out
+        if path is None:
+            return
+        state = {"design": self.cfg.design, "episode": self.episode,
+                 "rng": self.rng.bit_generator.state}
+        tmp = path.with_name(path.name + ".tmp")
+        tmp.write_text(json.dumps(state) + "\n")
+        os.replace(tmp, path)
 
     # ---------------------------------------------------------------- episode logic
     def _players(self) -> tuple[dict[int, GlobalObject], GlobalObject | None]:
@@ -292,6 +323,10 @@ def add_arguments(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--max-cycles", type=int, default=200)
     ap.add_argument("--csv", type=Path, default=None, help="write one line per episode here")
+    ap.add_argument("--state", type=Path, default=None,
+                    help="write the random state and episode count here when stopping")
+    ap.add_argument("--resume", type=Path, default=None,
+                    help="go on from this --state file (episodes numbered on, CSV appended)")
     add_connection_arguments(ap)
 
 
@@ -301,14 +336,22 @@ def run(args: argparse.Namespace) -> int:
               file=sys.stderr)
         return 2
     cfg = TrainerConfig(design=args.design, episodes=args.episodes, seed=args.seed,
-                        max_cycles=args.max_cycles, out_csv=args.csv)
-    trainer = PassingTrainer(cfg)
+                        max_cycles=args.max_cycles, out_csv=args.csv, state_out=args.state,
+                        resume=args.resume)
+    try:
+        trainer = PassingTrainer(cfg)
+    except (OSError, ValueError, KeyError, TypeError) as e:
+        print(f"rolesoccer trainer: cannot resume from {args.resume}: {e}", file=sys.stderr)
+        return 2
     try:
         trio.run(lambda: run_agent(trainer, args.host, args.port, timeout=args.timeout,
                                    **connection_options(args)))
     except ClientError as e:
         print(f"rolesoccer trainer: {e}", file=sys.stderr)
         return 1
+    except ClientStopped as e:
+        print(f"rolesoccer trainer: {e}; CSV written", file=sys.stderr)
+        return e.status
     except KeyboardInterrupt:
         return 130
     finally:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import pytest
 
 from tests.refharness import Match
+from tests.webmonitor_harness import chromium  # noqa: F401 - the browser tests' Chromium
 
 
 @pytest.fixture

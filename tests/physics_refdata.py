@@ -14,10 +14,10 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from server import physics
-from server.commands import Commands
-from server.params_view import PhysicsParams
-from server.world import World, enable_player, new_world
+from server.physics import step as physics
+from server.physics.commands import Commands
+from server.physics.params_view import PhysicsParams
+from server.physics.world import World, enable_player, new_world
 
 DATA = Path(__file__).parent / "data" / "rcss19"
 _PAIR = re.compile(r"\((\w+) (\"[^\"]*\"|[^()\s]+)\)")
@@ -102,7 +102,7 @@ def noisy_params() -> PhysicsParams:
 
 def noisy_match(seed: int, cycles: int = 50) -> World:
     """22 players of mixed types doing random dashes, turns, kicks and tackles with noise on."""
-    from server import physics
+    from server.physics import step as physics
 
     params = noisy_params()
     rng = np.random.default_rng(seed)

@@ -10,8 +10,8 @@ import socket
 from typing import Any
 
 from protocol import params as P
+from server.physics.world import slot_of
 from server.stadium import Stadium
-from server.world import slot_of
 
 BASE = {"port": 0, "coach_port": 0, "olcoach_port": 0, "coach": True, "coach_w_referee": True,
         "player_rand": 0.0, "ball_rand": 0.0, "kick_rand": 0.0, "wind_none": True,

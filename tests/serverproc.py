@@ -96,12 +96,14 @@ def running_server(extra_args: list[str] | None = None, seed: int | None = 1,
                             text=True, env=env)
     server = ServerProcess(proc, ports)
     try:
-        deadline = time.monotonic() + 30
+        deadline = time.monotonic() + 120  # kernels load before the server listens
         while True:
             line = proc.stdout.readline() if proc.stdout else ""
             if "Listening on" in line:
                 break
             if proc.poll() is not None or time.monotonic() > deadline:
+                if proc.poll() is None:
+                    proc.kill()  # else reading the rest would wait for it forever
                 rest = proc.stdout.read() if proc.stdout else ""
                 raise RuntimeError(f"server did not start: {line}{rest}")
         server.start_reader()

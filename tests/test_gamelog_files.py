@@ -1,5 +1,5 @@
 """Game logs and text logs: versions, names, directories, compression, messages, closing on
-SIGTERM (server/gamelog.py)."""
+SIGTERM (server/logs/gamelog.py)."""
 
 from __future__ import annotations
 

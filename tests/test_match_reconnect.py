@@ -3,7 +3,7 @@ outside play_on, as rcssserver allows (not after a red card)."""
 
 from __future__ import annotations
 
-from server.world import RED_CARD, slot_of
+from server.physics.world import RED_CARD, slot_of
 from tests.refharness import Match
 
 

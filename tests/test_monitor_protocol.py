@@ -1,5 +1,5 @@
 """Monitors: dispinit v1-v5, the show of each version, msg boards and monitor commands
-(server/monitor.py), in process with real sockets."""
+(server/logs/monitor.py), in process with real sockets."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ import struct
 
 import pytest
 
-from server.world import slot_of
+from server.physics.world import slot_of
 from tests.refharness import Match
 
 PLAYER_V3 = re.compile(r"\(\(([lr]) (\d+)\) (\d+) (0x[0-9a-f]+|0) (\S+ ){6}\(v [hl] \S+\) "

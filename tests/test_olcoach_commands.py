@@ -1,8 +1,8 @@
-"""The online coach's commands and their limits, in process (server/online_coach.py)."""
+"""The online coach's commands and their limits, in process (server/coaches/online_coach.py)."""
 
 from __future__ import annotations
 
-from server.world import slot_of
+from server.physics.world import slot_of
 from tests.refharness import Match
 
 
@@ -65,22 +65,14 @@ def test_subs_max_counts_only_after_the_first_kick_off(match) -> None:
                         "(warning no_subs_left)"]
 
 
-def test_change_player_types_before_kick_off(match) -> None:
+def test_change_player_types_is_unknown(match) -> None:
+    """rcssserver 19 has the method but never dispatches it (differential suite,
+    olcoach_commands_*): an unknown command, and no type changes."""
     m = match(3, 1, version=19)
     sock, coach = m.connect_coach("l")
     m.drain(sock)
     m.coach(coach, "(change_player_types (2 4) (3 5))")
-    assert texts(m, sock) == ["(change_player_type 2 4)", "(ok change_player_type 2 4)",
-                              "(change_player_type 3 5)", "(ok change_player_type 3 5)"]
-    m.coach(coach, "(change_player_types (1 6))")
-    m.coach(coach, "(change_player_types (3 4))")
-    m.coach(coach, "(change_player_types)")
-    assert texts(m, sock) == ["(warning cannot_change_goalie)", "(warning max_of_type_4_on_field)",
-                              "(error illegal_command_form)"]
-    m.mode("play_on")
-    m.step(1)
-    m.coach(coach, "(change_player_types (3 6))")
-    assert texts(m, sock) == ["(warning only_before_kick_off)"]
+    assert texts(m, sock) == ["(error unknown_command)"]
 
 
 def test_kick_off_assigns_distinct_player_types(match) -> None:

@@ -12,9 +12,9 @@ from __future__ import annotations
 import numpy as np
 from physics_refdata import noisy_params
 
-from server import physics
-from server.collisions import collisions, inc_players
-from server.world import NUM_SLOTS, WIND_WEIGHT, enable_player, new_world
+from server.physics import step as physics
+from server.physics.collisions import collisions, inc_players
+from server.physics.world import NUM_SLOTS, WIND_WEIGHT, enable_player, new_world
 
 P = noisy_params()
 SP = P.sp

@@ -1,4 +1,4 @@
-"""Unit tests of rcssserver 19's action rules as server.physics implements them (noise off,
+"""Unit tests of rcssserver 19's action rules as server.physics.step implements them (noise off,
 the reference configuration): kick, tackle, catch, collisions, goal posts, move, stamina."""
 
 from __future__ import annotations
@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 from physics_refdata import one_player_world, reference_params
 
-from server import physics
-from server.commands import Commands
-from server.world import (
+from server.physics import step as physics
+from server.physics.commands import Commands
+from server.physics.world import (
     CATCH_FAULT,
     KICK_FAULT,
     TACKLE_FAULT,

@@ -1,4 +1,4 @@
-"""Replay rcssserver 19 traces through server.physics.step (no sockets) and match every number.
+"""Replay rcssserver 19 traces through server.physics.step.step (no sockets) and match every number.
 
 rcss_trace_basic.json: one type-0 player and a trainer; per time T the see_global and sense_body
 after the step that produced T, then the commands of the think phase of T (they act in T -> T+1;
@@ -22,8 +22,8 @@ from physics_refdata import (
     vec,
 )
 
-from server import physics
-from server.world import NUM_SLOTS, VIEW_WIDTH_NAMES, reset_collision_flags
+from server.physics import step as physics
+from server.physics.world import NUM_SLOTS, VIEW_WIDTH_NAMES, reset_collision_flags
 
 PARAMS = reference_params()
 

@@ -1,11 +1,11 @@
-"""The penalty shoot-out after a drawn match (server/referee_penalty.py), in process."""
+"""The penalty shoot-out after a drawn match (server/referee/penalty.py), in process."""
 
 from __future__ import annotations
 
 import math
 
-from server.monitor import team_text
-from server.world import slot_of
+from server.logs.monitor import team_text
+from server.physics.world import slot_of
 from tests.refharness import Match
 
 

@@ -1,12 +1,12 @@
 """Each referee rule of rcssserver 19, with positions set by the trainer and steps run in process.
 
 Expected positions and play modes come from rcssserver's referee.cpp (award*, callOffside,
-callCatchFault, ...); see server/referee.py for the constants.
+callCatchFault, ...); see server/referee/referee.py for the constants.
 """
 
 from __future__ import annotations
 
-from server.world import BACK_PASS, FREE_KICK_FAULT, RED_CARD, YELLOW_CARD, slot_of
+from server.physics.world import BACK_PASS, FREE_KICK_FAULT, RED_CARD, YELLOW_CARD, slot_of
 from tests.refharness import Match
 
 

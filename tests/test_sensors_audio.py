@@ -9,8 +9,8 @@ from types import SimpleNamespace
 import numpy as np
 from physics_refdata import reference_params
 
-from server.audio import AudioModel
-from server.world import enable_player, new_world
+from server.physics.world import enable_player, new_world
+from server.sensors.audio import AudioModel
 
 PARAMS = reference_params()
 SP = PARAMS.sp

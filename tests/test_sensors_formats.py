@@ -16,9 +16,9 @@ import numpy as np
 import pytest
 
 from protocol.sensor_formats import LANDMARKS, sense_body_fields
-from server.body_sensor import sense_body_message
-from server.vision import Observers, SeeScene, see_messages
-from server.world import World
+from server.physics.world import World
+from server.sensors.body_sensor import sense_body_message
+from server.sensors.vision import Observers, SeeScene, see_messages
 
 N = 22
 _OBJ = re.compile(r"\(\(([^()]*)\)((?: [^ ()]+)*)\)")

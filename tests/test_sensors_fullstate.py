@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from physics_refdata import reference_params
 
-from server.fullstate import fullstate_message
-from server.world import enable_player, new_world
+from server.physics.world import enable_player, new_world
+from server.sensors.fullstate import fullstate_message
 
 PARAMS = reference_params()
 SP = PARAMS.sp

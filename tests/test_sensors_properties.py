@@ -17,7 +17,7 @@ from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from protocol.sensor_formats import LANDMARKS, MAX_DIST_IN_PITCH
-from server.vision import Observers, SeeScene, see_messages
+from server.sensors.vision import Observers, SeeScene, see_messages
 
 _OBJ = re.compile(r"\(\(([^()]*)\)((?: [^ ()]+)*)\)")
 N = 22
@@ -256,7 +256,7 @@ def test_seeded_see_is_reproducible() -> None:
 def test_compiled_g_formatting_equals_printf() -> None:
     """see text is written by a compiled %g; it must equal C's printf("%g") (Python's '%g')
     for every kind of number see carries: quantised distances, changes, directions."""
-    from server.see_numtext import write_g
+    from server.sensors.see_numtext import write_g
 
     rng = np.random.default_rng(21)
     values = [0.0, -0.0, 1.0, 0.1, 0.06, 100000.0, 999999.4, 1234567.0, 1e-5, -0.0004, 52.5, 3.0]

@@ -21,10 +21,10 @@ from physics_refdata import (
     reference_params,
 )
 
-from server import physics
-from server.body_sensor import sense_body_message
-from server.vision import see_messages_world
-from server.world import enable_player, new_world, reset_collision_flags
+from server.physics import step as physics
+from server.physics.world import enable_player, new_world, reset_collision_flags
+from server.sensors.body_sensor import sense_body_message
+from server.sensors.vision import see_messages_world
 
 PARAMS = reference_params()
 SP = PARAMS.sp

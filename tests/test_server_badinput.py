@@ -15,7 +15,7 @@ import time
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from server.player_parser import parse_player_commands
+from server.net.player_parser import parse_player_commands
 from tests.lockstep import LockStep, message_time
 from tests.serverproc import running_server
 

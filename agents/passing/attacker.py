@@ -10,7 +10,15 @@ says ``rs_end``. It writes, under ``--out``:
 * ``attacker<U>_decisions.csv``: every decision (episode, time, kind, role, state, action), from
   which the experiment computes the coordination figure;
 * ``attacker<U>_q.npz``: its Q-tables (``without_ball``/``with_ball`` or ``task1``/``task2``),
-  written at the end and whenever the run stops (Ctrl-C included), so files are complete.
+  written at the end and whenever the run stops (Ctrl-C, SIGTERM, SIGHUP, the runner's death),
+  so files are complete;
+* ``attacker<U>_state.json``: what else a resumed run needs to go on exactly where this one
+  ended (the random generator's state, the episode count); ``--resume DIR`` reads it and the
+  tables from DIR and appends to the CSVs.
+
+``--policy random|oracle`` (``agents.passing.policies``) replaces the learner's choice by a
+baseline's: uniform over the same actions, or the hand-written oracle; a baseline never
+updates its tables and writes none.
 
 Roles (role design): "with ball" when the ball is kickable, actions {pass, shoot, dribble};
 "without ball" otherwise, actions {captureBall, runToOpen}. Tasks (task design): task 1 "prepare
@@ -23,6 +31,8 @@ from __future__ import annotations
 
 import argparse
 import csv
+import json
+import os
 import sys
 from collections import Counter
 from dataclasses import dataclass, field, replace
@@ -31,11 +41,18 @@ from pathlib import Path
 import numpy as np
 import trio
 
-from agents.client import ClientError, add_connection_arguments, connection_options, run_agent
+from agents.client import (
+    ClientError,
+    ClientStopped,
+    add_connection_arguments,
+    connection_options,
+    run_agent,
+)
 from agents.passing import states
 from agents.passing.announce import TRAINER_SENDERS, Announcement
 from agents.passing.announce import read as read_announcement
-from agents.passing.learner import DecisionLearner, LearnConfig
+from agents.passing.learner import DecisionLearner, LearnConfig, warm_up
+from agents.passing.policies import POLICIES, oracle_with_ball, oracle_without_ball, random_action
 from agents.passing.rewards import Rewards, task1_reward, teammate_far_from_ball
 from agents.player import SoccerAgent
 from agents.sensors import Hear
@@ -62,13 +79,19 @@ class AttackerConfig:
     seed: int = 0
     out: Path | None = None
     load: Path | None = None
+    #: a checkpoint folder: its tables and state, and the CSVs in ``out`` are appended to
+    resume: Path | None = None
     learn: bool = True
+    #: who chooses: ``learned`` (the Q-tables), ``random`` or ``oracle`` (never learn)
+    policy: str = "learned"
     learning: LearnConfig = field(default_factory=LearnConfig)
     rewards: Rewards = field(default_factory=Rewards)
     capture_dashes: int = 10
     open_dashes: int = 10
-    open_advance: float = 8.0
-    open_lateral: float = 6.0
+    open_advance: float = RunToOpen.ADVANCE
+    open_lateral: float = RunToOpen.LATERAL
+    #: every this many episodes, a copy of the tables in ``out/q_at_<episodes>/`` (0: none)
+    snapshot_every: int = 0
     #: after a kick, cycles to wait at most for the ball to leave the kickable area
     release_cycles: int = 4
 
@@ -78,6 +101,11 @@ class PassingAttacker(SoccerAgent):
         super().__init__(cfg.team, cfg.version)
         self.cfg = cfg
         self.rng = np.random.default_rng(cfg.seed)
+        if cfg.policy not in POLICIES:
+            raise ValueError(f"unknown policy {cfg.policy!r}")
+        if cfg.policy != "learned":
+            cfg = replace(cfg, learn=False)
+            self.cfg = cfg
         lc = cfg.learning
         if cfg.design == "role":
             self.learners = {"role": DecisionLearner(
@@ -98,10 +126,11 @@ class PassingAttacker(SoccerAgent):
         self.skill_role = -1
         self.side_sign = 0
         self.kicked_at = -1
+        self.view_ready = -1
         self.actions: Counter[str] = Counter()
         self.episodes_done = 0
         self._files: dict[str, tuple] = {}
-        self._saved = False
+        self._saved = True  # nothing to save until the tables are set up (see on_init)
 
     # ---------------------------------------------------------------- files
     def _writer(self, name: str, fields: list[str]) -> csv.DictWriter | None:
@@ -109,34 +138,61 @@ class PassingAttacker(SoccerAgent):
             return None
         if name not in self._files:
             self.cfg.out.mkdir(parents=True, exist_ok=True)
-            f = open(self.cfg.out / f"attacker{self.wm.unum}_{name}.csv", "w", newline="")  # noqa: SIM115
+            path = self.cfg.out / f"attacker{self.wm.unum}_{name}.csv"
+            append = self.cfg.resume is not None and path.exists() and path.stat().st_size > 0
+            f = open(path, "a" if append else "w", newline="")  # noqa: SIM115
             w = csv.DictWriter(f, fieldnames=fields)
-            w.writeheader()
+            if not append:
+                w.writeheader()
             self._files[name] = (f, w)
         return self._files[name][1]
 
     def q_path(self, base: Path) -> Path:
         return base / f"attacker{self.wm.unum}_q.npz"
 
+    def state_path(self, base: Path) -> Path:
+        return base / f"attacker{self.wm.unum}_state.json"
+
     def save(self) -> None:
         if self.cfg.out is None:
             return
-        for key, learner in self.learners.items():
-            learner_path = self.q_path(self.cfg.out)
-            if len(self.learners) > 1:
-                learner_path = learner_path.with_name(f"attacker{self.wm.unum}_q_{key}.npz")
-            learner.save(learner_path, design=self.cfg.design, episodes=self.episodes_done)
+        if self.cfg.policy != "learned":  # a baseline has no tables worth keeping
+            for f, _w in self._files.values():
+                f.flush()
+            return
+        self._save_tables(self.cfg.out)
+        # what a resumed run needs besides the tables (write, then rename: never half a file)
+        state = {"design": self.cfg.design, "episodes": self.episodes_done,
+                 "rng": self.rng.bit_generator.state}
+        path = self.state_path(self.cfg.out)
+        path.with_name(path.name + ".tmp").write_text(json.dumps(state) + "\n")
+        os.replace(path.with_name(path.name + ".tmp"), path)
         for f, _w in self._files.values():
             f.flush()
 
+    def _save_tables(self, base: Path) -> None:
+        for key, learner in self.learners.items():
+            learner_path = self.q_path(base)
+            if len(self.learners) > 1:
+                learner_path = learner_path.with_name(f"attacker{self.wm.unum}_q_{key}.npz")
+            learner.save(learner_path, design=self.cfg.design, episodes=self.episodes_done)
+
     def on_init(self, reply: list) -> None:
         super().on_init(reply)
-        if self.cfg.load is not None:
+        tables = self.cfg.resume if self.cfg.resume is not None else self.cfg.load
+        if tables is not None:
             for key, learner in self.learners.items():
-                p = self.q_path(self.cfg.load)
+                p = self.q_path(tables)
                 if len(self.learners) > 1:
                     p = p.with_name(f"attacker{self.wm.unum}_q_{key}.npz")
                 learner.load(p)
+        if self.cfg.resume is not None:
+            state = json.loads(self.state_path(self.cfg.resume).read_text())
+            if state["design"] != self.cfg.design:
+                raise ValueError(f"{self.cfg.resume}: a {state['design']}-design checkpoint")
+            self.rng.bit_generator.state = state["rng"]
+            self.episodes_done = int(state["episodes"])
+        self._saved = False  # from now on closing writes the tables (never over them before)
 
     def on_close(self, reason: str) -> None:
         if not self._saved:
@@ -174,6 +230,7 @@ class PassingAttacker(SoccerAgent):
         self.skill_role = -1
         self.side_sign = 0
         self.kicked_at = -1
+        self.view_ready = -1
         self.actions = Counter()
         self.wm.forget_objects()
         self.realign_view()
@@ -204,6 +261,11 @@ class PassingAttacker(SoccerAgent):
         learner.end_episode(final, terminal, role, state)
         self.active = False
         self.episodes_done += 1
+        every = self.cfg.snapshot_every
+        if every and self.episodes_done % every == 0 and self.cfg.out is not None \
+                and self.cfg.policy == "learned":
+            # the tables as they were after this many episodes, loadable by eval --load
+            self._save_tables(self.cfg.out / f"q_at_{self.episodes_done}")
         if kind == "t2" and self.ann.learner != self.wm.unum:
             return  # the still teammate of task 2 takes no decisions: no row
         w = self._writer("episodes", EPISODE_FIELDS)
@@ -248,12 +310,21 @@ class PassingAttacker(SoccerAgent):
         cross = (gx - bx) * (wm.y - by) - (gy - by) * (wm.x - bx)
         return 1 if cross >= 0 else -1
 
+    def _baseline(self, names: tuple[str, ...], with_ball: bool) -> int | None:
+        """The action index a baseline policy picks; None when the learner chooses."""
+        if self.cfg.policy == "random":
+            return random_action(len(names), self.rng)
+        if self.cfg.policy == "oracle":
+            pick = oracle_with_ball(self.wm) if with_ball else oracle_without_ball(self.wm)
+            return names.index(pick)
+        return None
+
     def _decide_role(self) -> None:
         role, state = self._role_state()
         learner = self._learner()
         if role == WITH_BALL and teammate_far_from_ball(self.wm, self.cfg.rewards.mate_far_distance):
             learner.reward(self.cfg.rewards.at_ball_mate_far)
-        a = learner.decide(role, state)
+        a = learner.decide(role, state, self._baseline(ROLE_ACTIONS[role], role == WITH_BALL))
         name = ROLE_ACTIONS[role][a]
         self._log_decision("role", role, state, name)
         self.skill, self.skill_role = self._make(name), role
@@ -266,7 +337,7 @@ class PassingAttacker(SoccerAgent):
             state = states.task2_state(self.wm)
             if learner.pending is not None:
                 learner.reward(self.cfg.rewards.task2_other)
-        a = learner.decide(0, state)
+        a = learner.decide(0, state, self._baseline(TASK_ACTIONS[task], task == 2))
         name = TASK_ACTIONS[task][a]
         self._log_decision(f"t{task}", 0, state, name)
         self.skill, self.skill_role = self._make(name), (WITH_BALL if task == 2 else WITHOUT_BALL)
@@ -282,6 +353,16 @@ class PassingAttacker(SoccerAgent):
         wm = self.wm
         if wm.last_see_time <= self.start_heard:
             return None  # no see of the new layout yet
+        if self.ann.kind != "t2" and self.view_ready < 0:
+            # the first decision without the ball waits for a see of the normal width: the
+            # narrow see (60 degrees) of the schedule's realignment shows the teammate in only
+            # half of the layouts, and "teammate unseen" is no state to choose on. Task 2's
+            # learner has the ball at once and acts on its first see (waiting lets the goalie in)
+            if self._view_step != 0 or wm.view_width != "normal":
+                return None
+            self.view_ready = wm.time
+        if wm.last_see_time < self.view_ready:
+            return None
         if not self.side_sign:
             self.side_sign = self._start_side()
         kind = self.ann.kind
@@ -325,7 +406,15 @@ def add_arguments(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--out", type=Path, default=None, help="directory for CSVs and Q-tables")
     ap.add_argument("--load", type=Path, default=None, help="start from these Q-tables")
+    ap.add_argument("--resume", type=Path, default=None,
+                    help="go on from this checkpoint folder (tables and random state); the "
+                         "CSVs in --out are appended to")
     ap.add_argument("--eval", action="store_true", help="play greedily, do not learn")
+    ap.add_argument("--policy", choices=POLICIES, default="learned",
+                    help="learned (Q-tables), random (uniform) or oracle (hand-written); the "
+                         "baselines never learn")
+    ap.add_argument("--snapshot-every", type=int, default=0, metavar="N",
+                    help="every N episodes, copy the tables to OUT/q_at_<episodes>/")
     ap.add_argument("--version", type=int, default=15, choices=(15, 18, 19))
     ap.add_argument("--alpha", type=float, default=0.2)
     ap.add_argument("--gamma", type=float, default=0.95)
@@ -338,9 +427,11 @@ def add_arguments(ap: argparse.ArgumentParser) -> None:
 def config_from_args(args: argparse.Namespace) -> AttackerConfig:
     return AttackerConfig(
         design=args.design, team=args.team, version=args.version, seed=args.seed,
-        out=args.out, load=args.load, learn=not args.eval,
+        out=args.out, load=args.load, resume=args.resume, learn=not args.eval,
+        policy=args.policy,
         learning=LearnConfig(args.alpha, args.gamma, args.lam, args.temperature),
-        rewards=Rewards(task2_other=args.task2_other_reward))
+        rewards=Rewards(task2_other=args.task2_other_reward),
+        snapshot_every=max(0, args.snapshot_every))
 
 
 def run(args: argparse.Namespace) -> int:
@@ -349,14 +440,18 @@ def run(args: argparse.Namespace) -> int:
               file=sys.stderr)
         return 2
     agent = PassingAttacker(config_from_args(args))
+    warm_up()  # before connecting: the first decision must not outlast a synch cycle
     try:
         trio.run(lambda: run_agent(agent, args.host, args.port, timeout=args.timeout,
                                          **connection_options(args)))
     except ClientError as e:
         print(f"rolesoccer player: {e}", file=sys.stderr)
         return 1
-    except (OSError, KeyError, ValueError) as e:  # unreadable --load tables
-        print(f"rolesoccer player: cannot load Q-tables: {e}", file=sys.stderr)
+    except ClientStopped as e:
+        print(f"rolesoccer player: {e}; tables written", file=sys.stderr)
+        return e.status
+    except (OSError, KeyError, ValueError, TypeError) as e:  # unreadable --load/--resume files
+        print(f"rolesoccer player: cannot load Q-tables or state: {e}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         return 130

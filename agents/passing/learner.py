@@ -19,7 +19,7 @@ import numpy as np
 
 from agents.learning import QLambda, boltzmann, greedy
 
-__all__ = ["LearnConfig", "DecisionLearner"]
+__all__ = ["LearnConfig", "DecisionLearner", "warm_up"]
 
 
 @dataclass(frozen=True)
@@ -61,10 +61,18 @@ class DecisionLearner:
         self.acc += r
         self.episode_return += r
 
-    def decide(self, role: int, state: int) -> int:
-        """Choose an action in ``state`` of ``role``'s table and learn from the previous step."""
+    def decide(self, role: int, state: int, action: int | None = None) -> int:
+        """Choose an action in ``state`` of ``role``'s table and learn from the previous step.
+
+        ``action`` given: a baseline policy chose it (random, oracle); the step is still counted
+        and its rewards summed, so a baseline's returns read like the learner's."""
         row = self.q.row(role, state)
-        a = int(boltzmann(row, self.cfg.temperature, self.rng)) if self.learn else int(greedy(row))
+        if action is not None:
+            a = int(action)
+        elif self.learn:
+            a = int(boltzmann(row, self.cfg.temperature, self.rng))
+        else:
+            a = int(greedy(row))
         if self.pending is not None and self.learn:
             self.q.update(*self.pending, self.acc, role, state, a, False)
         self.pending = (role, state, a)
@@ -99,3 +107,19 @@ class DecisionLearner:
                     raise ValueError(f"{path}: table {name} has shape {arr.shape}, "
                                      f"expected {table.shape}")
                 table[...] = arr
+
+
+def warm_up() -> None:
+    """Load the compiled kernels (numba's cache) now, on a scratch learner and generator.
+
+    The first decision otherwise pays for it: over a second on a busy machine, longer than a
+    synch-mode server waits for a player's ``(done)``, so the server would play that cycle
+    without the player's command and a seeded run would not repeat.
+    """
+    scratch = DecisionLearner(["a", "b"], [(2, 2), (2, 3)], LearnConfig(),
+                              np.random.default_rng(0))
+    scratch.begin_episode()
+    scratch.decide(0, 0)
+    scratch.decide(1, 1)
+    scratch.end_episode(1.0, terminal=True)
+    greedy(scratch.q.row(0, 0))

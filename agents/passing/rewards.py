@@ -10,7 +10,12 @@ Role design (both roles, one agent):
 Task 1 ("prepare for a pass"), at the capture that ends the episode, both agents:
   +10 if the captor is the agent marked nearest at the start and the other attacker is farther
   than ``receive_distance`` (10 m) from the ball; -1 if both attackers are at the ball (within
-  ``at_ball_distance``, 2 m); 0 otherwise.
+  ``at_ball_distance``, 2 m); 0 otherwise. The thesis writes the condition in its state's
+  slices, "distance(other) > 2"; the task-1 state numbers the 5 m slices from 1 (1: 0-5 m,
+  2: 5-10 m, 3: 10-15 m, ...; 0 is "unseen"), so "> 2" is "farther than 10 m". The open spot
+  of ``RunToOpen`` is 12.5 m from the ball, the middle of slice 3, so an agent that has run to
+  open earns the reward through its own estimate's noise (at exactly 10 m, as it was, it
+  earned it about half the time).
 Task 2 ("act with the ball"), the learner only, per decision:
   +10 goal, -1 catch, ``other`` (1, as the thesis states) for any other step or ending.
 """

@@ -5,7 +5,8 @@
 
 Training reads top to bottom like a CleanRL script: parse and check the arguments, seed one
 numpy Generator, run the compiled learning loop in chunks (a progress bar between chunks, and a
-Ctrl-C lands between chunks too: the episodes done so far are saved), then write the Q-tables
+Ctrl-C, SIGTERM or SIGHUP lands between chunks too: the episodes done so far are saved and the
+exit status is 128 + the signal, see ``coach.runctl``), then write the Q-tables
 (``q_tables.npz``), the per-episode CSV, the configuration, the summary and two PNG plots.
 ``--seeds N`` repeats the run for seeds S..S+N-1 and reports the mean (the option table of
 ``docs/carrytrack.md`` is made that way).
@@ -35,6 +36,7 @@ from agents.carrytrack.learner import (
 )
 from agents.carrytrack.world import CarryTrack, Options
 from agents.learning import QLambda
+from coach import runctl
 from coach.cli import UsageError
 from coach.progress import Progress
 
@@ -260,18 +262,19 @@ def print_summary(summary: dict[str, object], as_json: bool) -> None:
 
 def _run(
     trainer: FastTrainer, episodes: int, label: str, quiet: bool
-) -> tuple[np.ndarray, float, bool]:
-    """Run ``episodes`` in chunks with a progress bar; return (records, seconds, interrupted).
+) -> tuple[np.ndarray, float, int]:
+    """Run ``episodes`` in chunks with a progress bar; return (records, seconds, interrupted),
+    ``interrupted`` the exit status of a stop (0: ran to the end).
 
-    A Ctrl-C is caught between chunks (a chunk is a few milliseconds of compiled code): the
-    records of the episodes done so far are returned with ``interrupted=True``.
+    A stop signal is acted on between chunks (a chunk is a few milliseconds of compiled code):
+    the records of the episodes done so far are returned.
     """
     records = np.zeros((episodes, len(RECORD_COLUMNS)), dtype=np.int64)
     chunk = max(1, min(1000, episodes // 50))
     done = 0
-    interrupted = False
+    interrupted = 0
     start = time.perf_counter()
-    with Progress(episodes, label, enabled=not quiet) as bar:
+    with Progress(episodes, label, enabled=not quiet) as bar, runctl.StopSignals() as stop:
         try:
             while done < episodes:
                 n = min(chunk, episodes - done)
@@ -279,8 +282,9 @@ def _run(
                 done += n
                 wins = (records[:done, REC_OUTCOME] == rules.WIN).mean()
                 bar.update(done, f"wins {wins:.1%}")
-        except KeyboardInterrupt:
-            interrupted = True
+                stop.check()
+        except KeyboardInterrupt as exc:
+            interrupted = runctl.exit_status(exc)
     return records[:done], time.perf_counter() - start, interrupted
 
 
@@ -306,6 +310,7 @@ def _save(
     write_plots(out, records, f"carry-track, {config['settings']['policy']}, seed {config['seed']}")
 
 
+@runctl.stoppable
 def train(args: argparse.Namespace) -> int:
     _check_common(args)
     if args.seeds < 1:
@@ -319,6 +324,7 @@ def train(args: argparse.Namespace) -> int:
         raise UsageError(str(exc)) from exc
     if args.out is not None:
         _make_out(args.out)
+        _lock = runctl.lock_out(args.out)  # held until train returns: one run a folder
     compile_seconds = _warm_up(options, settings)
     summaries = []
     for seed in range(args.seed, args.seed + args.seeds):
@@ -339,7 +345,7 @@ def train(args: argparse.Namespace) -> int:
                 _save(out, trainer, records, summary, config)
                 sys.stderr.write(f"interrupted: {len(records)} episodes saved in {out}\n")
             print_summary(summary, args.json)
-            return 130
+            return interrupted
         summary = summarize(records, seconds, args.episodes)
         if out is not None:
             _save(out, trainer, records, summary, config)
@@ -373,6 +379,7 @@ def mean_summary(summaries: list[dict[str, object]]) -> dict[str, object]:
     return out
 
 
+@runctl.stoppable
 def evaluate(args: argparse.Namespace) -> int:
     _check_common(args)
     try:
@@ -394,4 +401,4 @@ def evaluate(args: argparse.Namespace) -> int:
     if interrupted:
         summary["interrupted"] = True
     print_summary(summary, args.json)
-    return 130 if interrupted else 0
+    return interrupted

@@ -11,8 +11,14 @@ episodes and ends the run.
 Output (``--out``): ``trainer_episodes.csv`` (outcome and length per episode),
 ``attacker<U>_episodes.csv``, ``attacker<U>_decisions.csv``, the Q-tables
 ``attacker<U>_q*.npz``, ``summary.json`` and the learning-curve PNGs; the processes' stderr
-goes to ``logs/``. Ctrl-C stops every process; each writes out what it has, and the summary is
-made from the complete episodes.
+goes to ``logs/``.
+
+Stopping: SIGINT (Ctrl-C), SIGTERM or SIGHUP, to the runner or its process group, stops every
+process; each writes out what it has, the summary (``interrupted: true``) is made from the
+complete episodes, and the exit status is 128 + the signal. A SIGKILLed runner's children get
+SIGTERM from the kernel and do the same (``coach.runctl``). One run at a time writes to a
+folder. Training checkpoints every ``--checkpoint-every`` episodes and ``--resume DIR`` goes on
+from the last checkpoint to the same result as an unbroken run (``coach.checkpoint``).
 
 Reproducibility: with a seeded server, the same seed repeats a run when the players use
 protocol 18 or later (the default 19): their synch_see schedule is restarted at every episode
@@ -34,6 +40,8 @@ import subprocess
 import sys
 import time
 from pathlib import Path
+
+from coach import checkpoint, runctl
 
 HELP = "2 vs 1 man passing on the soccer server: role-based or task-based Q(lambda) attackers"
 
@@ -105,6 +113,27 @@ def _add_common(p: argparse.ArgumentParser, episodes: int) -> None:
     p.add_argument("--real-time", action="store_true",
                    help="run the server in real time (100 ms cycles) instead of synch mode")
     p.add_argument("--no-progress", action="store_true")
+    p.add_argument("--policy", choices=("learned", "random", "oracle"), default="learned",
+                   help="who chooses the meta-actions: learned (Q-tables), random (uniform over "
+                        "the same actions) or oracle (nearer captures, other opens; shoot past "
+                        "a goalie off the line, else pass); the baselines never learn")
+    p.add_argument("--json", action="store_true", help="print the summary as JSON, last line")
+    p.add_argument("--seeds", type=int, default=None, metavar="K",
+                   help="run seeds S..S+K-1 (S = --seed), in parallel processes, each with its "
+                        "own server, plus the random and oracle baselines; mean and 95%% "
+                        "interval over seeds, plots with bands (coach.experiments.seeds)")
+    p.add_argument("--jobs", type=int, default=None,
+                   help="with --seeds: runs at once (default: the usable cores)")
+    p.add_argument("--eval-episodes", type=int, default=0, metavar="N",
+                   help="with train --seeds: play each learned seed's final tables, and each "
+                        "--snapshot-every copy, greedily for N episodes (policies greedy, "
+                        "greedy_at_<episodes>)")
+    p.add_argument("--baseline-episodes", type=int, default=None, metavar="N",
+                   help="with --seeds: episodes of each baseline run per seed "
+                        "(default min(--episodes, 1000); 0: none)")
+    p.add_argument("--watch", nargs="?", const="127.0.0.1:8000", default=None, metavar="HOST:PORT",
+                   help="watch the run in a browser: rolesoccer monitor on the experiment's "
+                        "server, page at HOST:PORT (default 127.0.0.1:8000)")
 
 
 def add_train_arguments(p: argparse.ArgumentParser) -> None:
@@ -114,17 +143,33 @@ def add_train_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--lam", type=float, default=0.9)
     p.add_argument("--temperature", type=float, default=1.0)
     p.add_argument("--load", type=Path, default=None, help="continue from these Q-tables")
+    p.add_argument("--checkpoint-every", type=int, default=500, metavar="N",
+                   help="write a checkpoint every N episodes (default 500; 0: only at the end); "
+                        "the processes restart at each one, so a resumed run repeats exactly")
+    p.add_argument("--resume", type=Path, default=None, metavar="DIR",
+                   help="go on with the run in DIR from its last checkpoint to its --episodes")
+    p.add_argument("--snapshot-every", type=int, default=0, metavar="N",
+                   help="every N episodes, copy the Q-tables to OUT/q_at_<episodes>/ "
+                        "(loadable by eval --load)")
 
 
 def add_eval_arguments(p: argparse.ArgumentParser) -> None:
     _add_common(p, 100)
-    p.add_argument("--load", type=Path, required=True, help="a train run's output directory")
+    p.add_argument("--load", type=Path, default=None,
+                   help="a train run's output directory (needed by --policy learned)")
+
+
+def learn_from_scratch(args: argparse.Namespace) -> bool:
+    """True when a run needs no saved tables: training, or a baseline policy."""
+    return hasattr(args, "alpha") or args.policy != "learned"
 
 
 def _check(args: argparse.Namespace) -> None:
     err = _usage_error_class()
     if args.episodes < 1:
         raise err("--episodes must be at least 1")
+    if getattr(args, "checkpoint_every", 0) < 0:
+        raise err("--checkpoint-every must be at least 0")
     if args.max_cycles < 10:
         raise err("--max-cycles must be at least 10")
     if getattr(args, "temperature", 1.0) <= 0:
@@ -133,9 +178,22 @@ def _check(args: argparse.Namespace) -> None:
         raise err("--lam must be in [0, 1]")
     if not 0 < getattr(args, "alpha", 0.2) <= 1:
         raise err("--alpha must be in (0, 1]")
-    if args.load is not None:
-        if not args.load.is_dir():
-            raise err(f"--load {args.load}: no such directory")
+    if getattr(args, "seeds", None) is not None and args.seeds < 1:
+        raise err("--seeds must be at least 1")
+    if args.eval_episodes < 0:
+        raise err("--eval-episodes must be at least 0")
+    if getattr(args, "snapshot_every", 0) < 0:
+        raise err("--snapshot-every must be at least 0")
+    if getattr(args, "jobs", None) is not None and args.jobs < 1:
+        raise err("--jobs must be at least 1")
+    if getattr(args, "baseline_episodes", None) is not None and args.baseline_episodes < 0:
+        raise err("--baseline-episodes must be at least 0")
+    if args.load is None and not learn_from_scratch(args):
+        raise err("--load is needed to evaluate the learned policy (or give --policy "
+                  "random|oracle)")
+    if args.load is not None and not args.load.is_dir():
+        raise err(f"--load {args.load}: no such directory")
+    if args.load is not None and getattr(args, "seeds", None) is None:
         names = (["attacker1_q.npz"] if args.design == "role"
                  else ["attacker1_q_t1.npz", "attacker1_q_t2.npz"])
         missing = [n for n in names if not (args.load / n).exists()]
@@ -148,14 +206,20 @@ def _check(args: argparse.Namespace) -> None:
 
 
 class Run:
-    """The five processes of one experiment, started in order and always stopped."""
+    """The five processes of one segment of an experiment, started at once, connected in order
+    and always stopped."""
 
-    def __init__(self, args: argparse.Namespace, out: Path, learn: bool) -> None:
+    def __init__(self, args: argparse.Namespace, out: Path, learn: bool,
+                 plan: checkpoint.Plan | None = None, segment: checkpoint.Segment | None = None,
+                 stop: runctl.StopSignals | None = None) -> None:
         self.args = args
         # absolute: the clients run with their log folder as working directory
         out = Path(out).resolve()
         self.out = out
         self.learn = learn
+        self.plan = plan
+        self.segment = segment or checkpoint.Segment(0, args.episodes, None, args.seed)
+        self.stop_signals = stop
         self.procs: list[tuple[str, subprocess.Popen]] = []
         self.logs = out / "logs"
         self.logs.mkdir(parents=True, exist_ok=True)
@@ -174,27 +238,39 @@ class Run:
                 self.cpu[name] = (int(fields[11]) + int(fields[12])) / tick
 
     def _spawn(self, name: str, cmd: list[str], env: dict | None = None) -> subprocess.Popen:
-        log = open(self.logs / f"{name}.log", "w")  # noqa: SIM115
-        p = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, cwd=self.logs,
-                             env=env, start_new_session=True)
+        """A child in a session of its own (a signal to our group is ours to pass on, in
+        order), that gets SIGTERM if this runner dies (``runctl.guarded``)."""
+        log = open(self.logs / f"{name}.log", "a" if self.segment.first else "w")  # noqa: SIM115
+        p = subprocess.Popen(runctl.guarded(cmd), stdout=log, stderr=subprocess.STDOUT,
+                             cwd=self.logs, env=env, start_new_session=True)
         log.close()
         self.procs.append((name, p))
         return p
 
-    def _client(self, module: str, name: str, extra: list[str], port: int) -> None:
+    def _client(self, module: str, name: str, extra: list[str], port: int,
+                after: str | None = None) -> None:
+        """Start a client now; it connects once ``after``'s ready file exists (the order of
+        connection decides sides and numbers), so the imports of all run side by side."""
         ready = self.logs / f"{name}.ready"
         ready.unlink(missing_ok=True)
         cmd = [sys.executable, "-m", module, "--host", "127.0.0.1", "--port", str(port),
                "--timeout", str(self.args.timeout), "--connect-wait", "20",
-               "--ready-file", str(ready), *extra]
-        p = self._spawn(name, cmd)
+               "--ready-file", str(ready), "--parent-pid", str(os.getpid()),
+               *(["--after", str(self.logs / f"{after}.ready")] if after else []), *extra,
+               *(self.plan.client_args(self.segment, name) if self.plan else [])]
+        self._spawn(name, cmd)
+
+    def _wait_connected(self) -> None:
         deadline = time.monotonic() + 60.0
-        while not ready.exists():
-            if p.poll() is not None:
-                raise RuntimeError(f"{name} exited with status {p.returncode} before connecting "
-                                   f"(see {self.logs / (name + '.log')})")
+        while not (self.logs / "trainer.ready").exists():
+            if self.stop_signals is not None:
+                self.stop_signals.check()
+            for name, p in self.procs:
+                if p.poll() is not None:
+                    raise RuntimeError(f"{name} exited with status {p.returncode} before "
+                                       f"connecting (see {self.logs / (name + '.log')})")
             if time.monotonic() > deadline:
-                raise RuntimeError(f"{name} did not connect within 60 s")
+                raise RuntimeError("the clients did not connect within 60 s")
             time.sleep(0.02)
 
     def start(self) -> None:
@@ -204,7 +280,7 @@ class Run:
             seed_args: list[str] = []
         else:
             cmd = default_server_cmd()
-            seed_args = [f"server::random_seed={a.seed}"]
+            seed_args = [f"server::random_seed={self.segment.server_seed}"]
         env = dict(os.environ)
         exe = shutil.which(cmd[0])
         if exe:
@@ -219,42 +295,47 @@ class Run:
                     env=env)
         for unum in (1, 2):
             extra = ["--design", a.design, "--seed", str(a.seed * 1000 + unum),
-                     "--out", str(self.out), "--version", str(a.version)]
+                     "--out", str(self.out), "--version", str(a.version),
+                     "--policy", a.policy]
             if not self.learn:
                 extra.append("--eval")
             else:
                 extra += ["--alpha", str(a.alpha), "--gamma", str(a.gamma), "--lam", str(a.lam),
                           "--temperature", str(a.temperature)]
-            if a.load is not None:
-                extra += ["--load", str(Path(a.load).resolve())]
-            self._client("agents.passing.attacker", f"attacker{unum}", extra, self.port)
+                if getattr(a, "snapshot_every", 0):
+                    extra += ["--snapshot-every", str(a.snapshot_every)]
+            self._client("agents.passing.attacker", f"attacker{unum}", extra, self.port,
+                         after=f"attacker{unum - 1}" if unum > 1 else None)
         self._client("agents.goalie", "goalie",
                      ["--version", str(a.version), *(["--track-shots"] if a.strong_goalie else [])],
-                     self.port)
+                     self.port, after="attacker2")
         self._client("coach.trainer", "trainer",
-                     ["--design", a.design, "--episodes", str(a.episodes), "--seed", str(a.seed),
+                     ["--design", a.design, "--seed", str(a.seed),
                       "--max-cycles", str(a.max_cycles),
-                      "--csv", str(self.out / "trainer_episodes.csv")], self.coach_port)
+                      "--csv", str(self.out / "trainer_episodes.csv")], self.coach_port,
+                     after="goalie")
+        self._wait_connected()
 
     def trainer(self) -> subprocess.Popen:
         return dict(self.procs)["trainer"]
 
     def stop(self, interrupt: bool = False) -> None:
-        """Players and trainer first (they save on SIGINT), the server last."""
+        """Players and trainer first (on SIGTERM they write their files and exit), the server
+        last; whatever has not gone 5 s after its signal is killed."""
         clients = [(n, p) for n, p in self.procs if n != "server"]
         if interrupt:
             for _n, p in clients:
                 if p.poll() is None:
-                    p.send_signal(signal.SIGINT)
-        deadline = time.monotonic() + 15.0
+                    p.send_signal(signal.SIGTERM)
+        deadline = time.monotonic() + (5.0 if interrupt else 15.0)
         for _n, p in clients:
             try:
                 p.wait(timeout=max(0.1, deadline - time.monotonic()))
             except subprocess.TimeoutExpired:
-                p.send_signal(signal.SIGINT)
+                p.send_signal(signal.SIGTERM)
         for _n, p in self.procs:
             if p.poll() is None:
-                p.send_signal(signal.SIGINT)
+                p.send_signal(signal.SIGINT if _n == "server" else signal.SIGTERM)
         for _n, p in self.procs:
             try:
                 p.wait(timeout=5.0)
@@ -334,6 +415,13 @@ def summarize(out: Path, design: str, seconds: float, requested: int) -> dict[st
         t1 = [r for u in (1, 2) for r in att[u] if r["kind"] == "t1"]
         summary["t1"]["success_pct"] = round(  # type: ignore[index]
             100.0 * sum(1 for r in t1 if float(r["return"]) >= 10.0) / len(t1), 2) if t1 else 0.0
+        last = {r["episode"] for r in trainer if r["kind"] == "t1"}
+        last = set(sorted(last, key=int)[-500:])
+        t1_last = [r for r in t1 if r["episode"] in last]
+        summary["t1_success_last500_pct"] = round(
+            100.0 * sum(1 for r in t1_last if float(r["return"]) >= 10.0) / len(t1_last), 2
+        ) if t1_last else None
+        summary["t1_success_last500_episodes"] = len(last)
     return summary
 
 
@@ -345,6 +433,13 @@ def _moving(values: list[float], window: int) -> list[float]:
             acc -= values[i - window]
         out.append(acc / min(i + 1, window))
     return out
+
+
+def _import_plotting() -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot  # noqa: F401
 
 
 def write_plots(out: Path, design: str) -> list[Path]:
@@ -397,61 +492,117 @@ def write_plots(out: Path, design: str) -> list[Path]:
 
 def _experiment(args: argparse.Namespace, learn: bool) -> int:
     _check(args)
-    out: Path = args.out or Path("runs") / f"passing-{args.design}-seed{args.seed}"
-    if not learn and args.out is None:
-        out = args.load / "eval"
+    if args.seeds is not None:
+        from coach.experiments.seeds import run_study
+
+        return run_study(args, learn)
+    resumed = None
+    if learn and args.resume is not None:
+        resumed = checkpoint.resume_arguments(args, add_train_arguments)  # writes nothing
+    tag = "" if args.policy == "learned" else f"-{args.policy}"
+    out: Path = args.out or Path("runs") / f"passing-{args.design}{tag}-seed{args.seed}"
+    if not learn and args.out is None and args.load is not None:
+        out = args.load / f"eval{tag}"
     out.mkdir(parents=True, exist_ok=True)
-    for stale in ["trainer_episodes.csv", "summary.json", "attacker1_episodes.csv",
-                  "attacker2_episodes.csv", "attacker1_decisions.csv", "attacker2_decisions.csv"]:
-        (out / stale).unlink(missing_ok=True)
+    with runctl.lock_out(out), runctl.StopSignals() as stop:
+        plan = checkpoint.Plan(args, out, learn, resumed)
+        if plan.done >= plan.total:
+            print(f"{out}: all {plan.total} episodes are done already (--episodes N to go on)")
+            return 0
+        return _play(args, out, learn, plan, stop)
+
+
+def _follow(run: Run, seg: checkpoint.Segment, bar: object, stop: runctl.StopSignals) -> None:
+    """Wait for the segment's trainer to finish, drawing progress; a dead client is an error."""
+    trainer = run.trainer()
+    csv_path = run.out / "trainer_episodes.csv"
+    while trainer.poll() is None:
+        stop.check()
+        time.sleep(0.2)
+        run.sample_cpu()
+        rows = _read_csv(csv_path)
+        goals = sum(1 for r in rows[-50:] if r["outcome"] == "goal")
+        bar.update(len(rows), f"goal {100.0 * goals / max(1, len(rows[-50:])):.0f}% (last 50)")
+        dead = [n for n, p in run.procs if n != "trainer" and p.poll() is not None
+                and (p.returncode != 0 or len(rows) < seg.last)]
+        if dead:
+            raise RuntimeError(f"{', '.join(dead)} stopped early (see {run.logs})")
+    if trainer.returncode != 0:
+        raise RuntimeError(f"trainer exited with status {trainer.returncode} "
+                           f"(see {run.logs / 'trainer.log'})")
+    bar.update(len(_read_csv(csv_path)), force=True)
+
+
+def _play(args: argparse.Namespace, out: Path, learn: bool, plan: checkpoint.Plan,
+          stop: runctl.StopSignals) -> int:
+    """The segments of the run (one unless it checkpoints), then its summary and plots."""
     from coach.progress import Progress
 
-    run = Run(args, out, learn)
     t0 = time.perf_counter()
     interrupted = False
     status = 0
-    bar = Progress(args.episodes, f"{'train' if learn else 'eval'} passing/{args.design}",
+    cpu = dict(plan.cpu_before)
+    bar = Progress(plan.total, f"{'train' if learn else 'eval'} passing/{args.design}",
                    enabled=not args.no_progress)
+    watcher = None
     try:
-        run.start()
-        trainer = run.trainer()
-        csv_path = out / "trainer_episodes.csv"
-        while trainer.poll() is None:
-            time.sleep(0.2)
-            run.sample_cpu()
-            rows = _read_csv(csv_path)
-            goals = sum(1 for r in rows[-50:] if r["outcome"] == "goal")
-            bar.update(len(rows), f"goal {100.0 * goals / max(1, len(rows[-50:])):.0f}% (last 50)")
-            dead = [n for n, p in run.procs if n != "trainer" and p.poll() is not None
-                    and (p.returncode != 0 or len(rows) < args.episodes)]
-            if dead:
-                raise RuntimeError(f"{', '.join(dead)} stopped early (see {run.logs})")
-        if trainer.returncode != 0:
-            raise RuntimeError(f"trainer exited with status {trainer.returncode} "
-                               f"(see {run.logs / 'trainer.log'})")
-        bar.update(len(_read_csv(csv_path)), force=True)
-    except KeyboardInterrupt:
+        for seg in plan.segments():
+            stop.check()
+            run = Run(args, out, learn, plan, seg, stop)
+            try:
+                run.start()
+                if args.watch:
+                    from coach.monitor.watch import start_watcher
+
+                    watcher = start_watcher(run.port, args.watch, run.logs / "monitor.log")
+                _import_plotting()  # now, while the clients play: a stop then only draws
+                _follow(run, seg, bar, stop)
+            except BaseException:
+                run.stop(interrupt=True)
+                raise
+            else:
+                run.stop()
+            finally:
+                if watcher is not None:
+                    watcher.stop()
+                    watcher = None
+                for k, v in run.cpu.items():
+                    cpu[k] = cpu.get(k, 0.0) + v
+            plan.commit(seg, time.perf_counter() - t0, cpu)
+    except KeyboardInterrupt as e:  # runctl.Stopped for SIGTERM and SIGHUP too
         interrupted = True
-        status = 130
+        status = runctl.exit_status(e)
     except RuntimeError as e:
         print(f"\nrolesoccer passing: {e}", file=sys.stderr)
         status = 1
     finally:
         bar.close()
-        run.stop(interrupt=interrupted or status != 0)
+        if watcher is not None:
+            watcher.stop()
     seconds = time.perf_counter() - t0
-    summary = summarize(out, args.design, seconds, args.episodes)
-    summary.update({"seed": args.seed, "learn": learn, "server_cmd": args.server_cmd
+    summary = summarize(out, args.design, plan.wall_before + seconds, plan.total)
+    summary.update({"seed": args.seed, "learn": learn and args.policy == "learned",
+                    "policy": args.policy, "server_cmd": args.server_cmd
                     or "rolesoccer-server", "interrupted": interrupted,
-                    "cpu_seconds": {k: round(v, 2) for k, v in run.cpu.items()}})
+                    "cpu_seconds": {k: round(v, 2) for k, v in cpu.items()}})
+    if learn:
+        summary.update({"checkpoint_every": plan.every, "checkpoint_episodes": plan.done,
+                        "resumed_from": plan.done_at_start})
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     plots = write_plots(out, args.design)
     print(f"{summary['episodes']} episodes in {seconds:.1f} s "
           f"({summary['episodes_per_minute']} per minute): goal {summary['goal_pct']}%, "
           f"catch {summary['catch_pct']}%, out {summary['out_pct']}%, "
           f"time {summary['time_pct']}%, passes/episode {summary['passes_per_episode']}, "
-          f"coordination {summary['coordination']}")
+          f"coordination {summary['coordination']}"
+          + (f", task-1 success {summary['t1']['success_pct']}% (last 500 task-1 episodes "
+             f"{summary['t1_success_last500_pct']}%)" if "t1" in summary else ""))
     print(f"wrote {out / 'summary.json'}" + (f" and {len(plots)} plots" if plots else ""))
+    if interrupted and learn:
+        print(f"stopped; rolesoccer train passing --resume {out} goes on from episode "
+              f"{plan.done}", file=sys.stderr)
+    if args.json:
+        print(json.dumps(summary))
     return status
 
 
