@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: install test bench lint demo clean
+.PHONY: install test bench lint demo clean conform capture chromium
 
 install: $(STAMP)
 
@@ -12,14 +12,34 @@ $(STAMP): pyproject.toml
 	$(PY) -m venv $(VENV)
 	$(BIN)/pip install --quiet --upgrade pip
 	$(BIN)/pip install --quiet -e '.[dev]'
+	$(BIN)/python -m server --warm-up   # compiled kernels into numba's cache: a fast first start
 	touch $(STAMP)
 
-test: $(STAMP)
+test: $(STAMP) chromium
 	$(BIN)/ruff check protocol server agents coach tests bench
+	$(BIN)/python -m tests.differential.conform
 	$(BIN)/python -m pytest
+
+# Replay every stored rcssserver reference against rolesoccer-server (needs no rcssserver).
+conform: $(STAMP)
+	$(BIN)/python -m tests.differential.conform
+
+# Refresh the references from a real rcssserver 19.0.0: make capture RCSSSERVER=/path/to/rcssserver
+capture: $(STAMP)
+	@test -n "$(RCSSSERVER)" || { echo "make capture RCSSSERVER=/path/to/rcssserver"; exit 2; }
+	$(BIN)/python -m tests.differential.capture --server "$(RCSSSERVER)"
 
 lint: $(STAMP)
 	$(BIN)/ruff check protocol server agents coach tests bench
+
+# The browser tests drive Debian's chromium (Playwright from PyPI, no browser download): installed
+# here when missing and we are root; elsewhere those tests are skipped and say why.
+chromium:
+	@command -v chromium >/dev/null 2>&1 || command -v chromium-browser >/dev/null 2>&1 || \
+	{ if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then \
+	    (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium) \
+	    >/dev/null || echo "chromium could not be installed: the browser tests will be skipped"; \
+	  else echo "no chromium (apt-get install chromium): the browser tests will be skipped"; fi; }
 
 bench: $(STAMP)
 	$(BIN)/python -m bench
