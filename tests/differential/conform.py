@@ -17,13 +17,21 @@ from concurrent.futures import ThreadPoolExecutor
 
 from tests.differential import store
 from tests.differential.compare import Result, compare
-from tests.differential.runner import ScenarioError, our_server_command, play, schedule_signature
+from tests.differential.runner import (
+    OtherSchedule,
+    ScenarioError,
+    our_server_command,
+    play,
+    schedule_signature,
+)
 from tests.differential.scenarios import ALL, BY_NAME
 
 SEED = 1
-# Runs until our server's lcm clock stands where rcssserver's stood (runner.schedule_signature):
-# each run lands on one of three phases: the first one almost always on a quiet machine.
-ATTEMPTS = 12
+# Runs until our server's lcm clock stands where rcssserver's stood (runner.schedule_signature).
+# Each run lands on one of three phases: on a quiet machine the first almost always, on a loaded
+# one any (seen: 2 runs in 8 on the reference's). A run on another phase stops after its first
+# phases, so many attempts are cheap; (2/3)**40 leaves one failure in 10**7.
+ATTEMPTS = 40
 
 
 def check(name: str, command: list[str] | None = None) -> Result:
@@ -36,15 +44,19 @@ def check(name: str, command: list[str] | None = None) -> Result:
         res.mismatches = ["stale reference: the scenario changed since capture; make capture"]
         return res
     want = schedule_signature(ref["runs"][0])
-    for _ in range(ATTEMPTS):
+    ours = None
+    for attempt in range(ATTEMPTS):
+        last = attempt == ATTEMPTS - 1  # the last run is played out and compared whatever it is
         try:
-            ours = play(sc, command or our_server_command(), seed=SEED)
+            ours = play(sc, command or our_server_command(), seed=SEED,
+                        signature=None if last else want)
+        except OtherSchedule:
+            continue
         except ScenarioError as e:
             res.mismatched = 1
             res.mismatches = [f"run failed: {e}"]
             return res
-        if schedule_signature(ours) == want:
-            break
+        break
     return compare(ref["runs"], ours, period=sc.get("period"))
 
 

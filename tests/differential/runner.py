@@ -57,6 +57,17 @@ class ScenarioError(RuntimeError):
     """The server did not behave like a soccer server at all (died, never answered)."""
 
 
+class OtherSchedule(Exception):  # noqa: N818 (not an error: a run to play again)
+    """The run's ``see`` schedule stands elsewhere than the reference's (``schedule_signature``).
+
+    Raised as soon as the first phases show it, so that a run that cannot be compared costs a
+    server start and a second of play, not the whole scenario.
+    """
+
+
+SIGNATURE_PHASES = 12
+
+
 def free_udp_ports(n: int) -> list[int]:
     socks = []
     try:
@@ -248,9 +259,13 @@ def think_phase(clients: list[Client]) -> None:
             c.expects_think = c.thinking
 
 
-def play(scenario: dict[str, Any], command: Sequence[str], seed: int | None = None
-         ) -> dict[str, list[list[Any]]]:
-    """Run ``scenario`` against the server started by ``command``; return each client's record."""
+def play(scenario: dict[str, Any], command: Sequence[str], seed: int | None = None,
+         signature: list[Any] | None = None) -> dict[str, list[list[Any]]]:
+    """Run ``scenario`` against the server started by ``command``; return each client's record.
+
+    With ``signature`` (a reference's ``schedule_signature``) the run stops with
+    ``OtherSchedule`` once its first phases show a different one.
+    """
     server = Server(command, scenario.get("params", []), seed)
     clients: dict[str, Client] = {}
     record: dict[str, list[list[Any]]] = {c["name"]: [] for c in scenario["clients"]}
@@ -303,6 +318,9 @@ def play(scenario: dict[str, Any], command: Sequence[str], seed: int | None = No
                 raise ScenarioError(f"server exited in phase {phase}")
             think_phase(list(clients.values()))
             collect(phase)
+            if (signature is not None and phase == SIGNATURE_PHASES - 1
+                    and schedule_signature(record) != signature):
+                raise OtherSchedule
             if phase:
                 connect(phase)
             for name, text in script.get(phase, []):
@@ -327,7 +345,8 @@ def play(scenario: dict[str, Any], command: Sequence[str], seed: int | None = No
     return record
 
 
-def schedule_signature(record: dict[str, list[list[Any]]], phases: int = 12) -> list[Any]:
+def schedule_signature(record: dict[str, list[list[Any]]],
+                       phases: int = SIGNATURE_PHASES) -> list[Any]:
     """When each client's ``see`` came in the first phases, relative to its ``sense_body``.
 
     Before v18 the 150 ms ``see`` schedule runs on the server's 300 ms lcm clock from server
