@@ -123,9 +123,11 @@ def test_eval_passing_stops_on_sigterm(tmp_path: Path) -> None:
 def test_demo_stops_on_sigterm_and_still_writes_its_report(tmp_path: Path) -> None:
     out = tmp_path / "demo"
     r = Runner(["demo", "--out", str(out), "--carrytrack-episodes", "200",
-                "--passing-episodes", "5000"], tmp_path)
+                "--carrytrack-seeds", "1", "--passing-seeds", "1", "--baseline-episodes", "0",
+                "--role-episodes", "5000"], tmp_path)
+    run = out / "passing-role" / "learned" / "seed_1"  # the demo's passing runs are studies
     try:
-        r.wait_for_rows(out / "passing-role" / "trainer_episodes.csv", 1)
+        r.wait_for_rows(run / "trainer_episodes.csv", 1)
         r.signal(signal.SIGTERM)
         status = r.wait(30)
         left = r.wait_children_gone(5.0)
@@ -133,7 +135,7 @@ def test_demo_stops_on_sigterm_and_still_writes_its_report(tmp_path: Path) -> No
         r.cleanup()
     assert status == 143 and left == []
     assert json.loads((out / "carrytrack" / "summary.json").read_text())["episodes"] == 200
-    _assert_complete(out / "passing-role")
+    _assert_complete(run)
     assert not (out / "passing-task").exists()  # the rest was skipped
     assert "role design" in (out / "report.md").read_text()
 

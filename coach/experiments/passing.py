@@ -505,7 +505,8 @@ def _experiment(args: argparse.Namespace, learn: bool) -> int:
         out = args.load / f"eval{tag}"
     out.mkdir(parents=True, exist_ok=True)
     with runctl.lock_out(out), runctl.StopSignals() as stop:
-        plan = checkpoint.Plan(args, out, learn, resumed)
+        # a baseline never updates tables: nothing to checkpoint, one segment (as an eval)
+        plan = checkpoint.Plan(args, out, learn and args.policy == "learned", resumed)
         if plan.done >= plan.total:
             print(f"{out}: all {plan.total} episodes are done already (--episodes N to go on)")
             return 0

@@ -251,17 +251,22 @@ def _interrupt(running: list[Job]) -> None:
 
 
 def run_jobs(jobs: list[Job], parallel: int, label: str, progress: bool,
-             then: Callable[[Job], list[Job]] | None = None, expected: int = 0) -> bool:
-    """Run the jobs, ``parallel`` at a time; True if interrupted by Ctrl-C. ``then(job)``
-    gives the jobs a finished one makes possible (appended to ``jobs`` and run)."""
+             then: Callable[[Job], list[Job]] | None = None, expected: int = 0) -> int:
+    """Run the jobs, ``parallel`` at a time; 0, or the exit status of the stop signal (Ctrl-C,
+    SIGTERM or SIGHUP, passed on to the runs as a Ctrl-C) that ended it. ``then(job)`` gives
+    the jobs a finished one makes possible (appended to ``jobs`` and run)."""
     from coach.progress import Progress
+    from coach.runctl import StopSignals, exit_status
 
     queue = list(jobs)
     running: list[Job] = []
     total = sum(j.episodes for j in jobs) + expected
     bar = Progress(total, label, enabled=progress)
+    stop = StopSignals()
     try:
+        stop.__enter__()  # records SIGTERM/SIGHUP too (inside demo, the demo's own context)
         while queue or running:
+            stop.check()
             while queue and len(running) < parallel:
                 job = queue.pop(0)
                 _launch(job)
@@ -289,12 +294,13 @@ def run_jobs(jobs: list[Job], parallel: int, label: str, progress: bool,
             done = sum(_episodes_done(j) for j in jobs)
             finished = sum(1 for j in jobs if j.status is not None)
             bar.update(done, f"{finished}/{len(jobs)} runs done")
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as exc:
         _interrupt(running)
-        return True
+        return exit_status(exc)
     finally:
+        stop.__exit__(None, None, None)
         bar.close()
-    return False
+    return 0
 
 
 def run_study(args: argparse.Namespace, learn: bool) -> int:
@@ -339,7 +345,7 @@ def run_study(args: argparse.Namespace, learn: bool) -> int:
         "parallel_runs": parallel, "wall_seconds": round(seconds, 1),
         "episodes_total": episodes,
         "episodes_per_minute": round(60.0 * episodes / seconds, 1) if seconds > 0 else None,
-        "interrupted": interrupted,
+        "interrupted": bool(interrupted),
         "partial": any(_episodes_done(j) < j.episodes for j in jobs),
         "figures": figures,
         "runs": [{"policy": j.policy, "seed": j.seed, "episodes_requested": j.episodes,
@@ -362,7 +368,7 @@ def run_study(args: argparse.Namespace, learn: bool) -> int:
     if args.json:
         print(json.dumps(study))
     failed = any(j.status not in (0, None) for j in jobs)
-    return 130 if interrupted else (1 if failed else 0)
+    return interrupted or (1 if failed else 0)
 
 
 def rebuild(out: Path, episodes: int | None = None) -> dict:
