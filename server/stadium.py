@@ -24,6 +24,7 @@ from server.coaches.online_coach import OnlineCoaches
 from server.coaches.team_start import TeamStarter
 from server.coaches.trainer import TrainerCommands
 from server.logs.gamelog import GameLogger
+from server.logs.keepaway_log import KeepawayLog
 from server.logs.monitor import MonitorHub
 from server.logs.results import results_text
 from server.net.clients import Client, CoachClient, MonitorClient, PlayerClient
@@ -146,6 +147,7 @@ class Stadium:
         self.online_coaches = OnlineCoaches(self)
         self.team_starter = TeamStarter(self)
         self.logger = GameLogger(self)
+        self.keepaway_log = KeepawayLog.open(self)
         self._errors_seen: set[str] = set()
         self._reseeded = False
         # an online coach that left closes its team's coach socket for good (initOnlineCoach
@@ -395,7 +397,7 @@ class Stadium:
         self.logger.recv_trainer(self._trainer_init_text)
 
     def _init_monitor(self, version: float, addr: Addr) -> None:
-        if not (1 <= int(version) <= 5):
+        if not (1 <= int(version) <= 5 or int(version) == -1):  # -1: JSON (and -1.x: C's cast)
             self.send_raw(self.player_sock, "(error illegal_client_version)", addr)
             return
         if self.sp.max_monitors > 0 and len(self.monitors) >= self.sp.max_monitors:
@@ -408,7 +410,8 @@ class Stadium:
         self.monitors.append(mon)
         self._addr_map["player"][addr] = mon
         self.monitor_hub.send_init(mon)
-        self.log(f"A new (v{version:g}) monitor connected.")
+        self.log("A new (json) monitor connected." if version < 0
+                 else f"A new (v{version:g}) monitor connected.")
 
     def _drop_client(self, client: Client) -> None:
         client.connected = False
@@ -484,7 +487,10 @@ class Stadium:
         if not data:
             return
         text, terminated = _decode(data)
-        if not terminated and client.version >= 8.0:
+        if not terminated and isinstance(client, MonitorClient):
+            if client.version < 0 or client.version >= 2.0:  # Monitor::parseMsg: on its board
+                self.monitor_hub.send_msg(client, 1, "(warning message_not_null_terminated)")
+        elif not terminated and client.version >= 8.0:
             self.send(client, "(warning message_not_null_terminated)")
         if isinstance(client, PlayerClient):
             team = self.world.team_names[int(SLOT_SIDE[client.slot])]
@@ -696,6 +702,9 @@ class Stadium:
     def kick_off(self) -> None:
         """Stadium::kickOff as the trainer's ``start`` triggers it."""
         sp = self.sp
+        if sp.keepaway:  # keepaway has no kick-off: straight to play_on
+            self.change_play_mode("play_on")
+            return
         t = self.world.time
         half = half_time_cycles(sp)
         normal = half * int(sp.nr_normal_halfs)
@@ -786,6 +795,8 @@ class Stadium:
         self.team_starter.kill()
         self.log("\n" + msg)
         self.logger.close()
+        if self.keepaway_log is not None:
+            self.keepaway_log.close()
         self.log(results_text(self, self.logger.start_time))
         for hook in self.finalize_hooks:
             hook(msg)

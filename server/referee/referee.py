@@ -5,7 +5,7 @@ CatchRef, FoulRef, IllegalDefenseRef, KeepawayRef, PenaltyRef) and calls each, i
 when a kick, tackle, touch, catch or punch happens, when the play mode changes and after every
 step (``analyse``).  :class:`Referee` is the object :func:`server.physics.step.step` is given: it
 forwards each event to the rules, one module per rcssserver referee (``*_ref.py`` beside this one),
-in rcssserver's order (KeepawayRef is not ported).
+in rcssserver's order.
 
 What rcssserver does in the stadium rather than in a referee is here too, because it must run
 even when the rules are off: the ``goalie_catch_ball_l/r`` announcement of a catch, and
@@ -72,6 +72,7 @@ from server.referee.geometry import (
     truncate_to_pitch,
 )
 from server.referee.illegal_defense_ref import IllegalDefenseRef
+from server.referee.keepaway_ref import KeepawayRef
 from server.referee.offside_ref import OffsideRef
 from server.referee.penalty_ref import PenaltyRef
 from server.referee.rule import (
@@ -442,6 +443,7 @@ class Referee:
 
 
 def make_rules(ref: Referee) -> list[Rule]:
-    """rcssserver's Stadium constructor order (KeepawayRef not ported)."""
+    """rcssserver's Stadium constructor order."""
     return [TimeRef(ref), BallStuckRef(ref), OffsideRef(ref), FreeKickRef(ref), TouchRef(ref),
-            CatchRef(ref), FoulRef(ref), IllegalDefenseRef(ref), PenaltyRef(ref)]
+            CatchRef(ref), FoulRef(ref), IllegalDefenseRef(ref), KeepawayRef(ref),
+            PenaltyRef(ref)]

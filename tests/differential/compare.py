@@ -217,8 +217,12 @@ class Result:
 
 
 def compare(refs: list[dict[str, list[list[Any]]]], ours: dict[str, list[list[Any]]],
-            period: int | None = None, limit: int = 40) -> Result:
-    """See the module docstring. ``period`` makes series fold phases modulo a trial length."""
+            period: int | None = None, limit: int = 40,
+            chance_sees: list[list[Any]] | None = None) -> Result:
+    """See the module docstring. ``period`` makes series fold phases modulo a trial length;
+    the ``see`` messages of the ``[client, time]`` pairs of ``chance_sees`` are draws (their
+    values counted with their series when it is random, never matched one by one)."""
+    chance = tuple(f"{c}|t{t}|see#" for c, t in chance_sees or [])
     rs = [record_leaves(r) for r in refs]
     r1 = rs[0]
     ref_keys: set[str] = set().union(*rs)
@@ -252,6 +256,7 @@ def compare(refs: list[dict[str, list[list[Any]]]], ours: dict[str, list[list[An
         # reference trial, and to the next one in a rare trial of ours)
         draw = key in random_keys or bool(period and (s in random_series
                                                       or s.rsplit("|", 1)[0] in random_msgs))
+        draw = draw or (bool(chance) and key.startswith(chance))
         if not draw and key in r1:
             res.compared += 1
             if key not in mine:

@@ -57,7 +57,7 @@ def check(name: str, command: list[str] | None = None) -> Result:
             res.mismatches = [f"run failed: {e}"]
             return res
         break
-    return compare(ref["runs"], ours, period=sc.get("period"))
+    return compare(ref["runs"], ours, period=sc.get("period"), chance_sees=sc.get("chance_sees"))
 
 
 def main(argv: list[str] | None = None) -> int:

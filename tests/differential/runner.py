@@ -131,16 +131,42 @@ class Server:
         self.log.seek(0)
         return self.log.read().decode("latin-1")
 
-    def close(self) -> None:
+    def close(self, keep: Sequence[str] = ()) -> dict[str, list[str]]:
+        """Stop the server (SIGTERM: a soccer server closes and renames its logs), read the
+        files of its working directory that match the ``keep`` patterns, delete the rest."""
         if self.proc.poll() is None:
             self.proc.terminate()
             try:
-                self.proc.wait(5)
+                self.proc.wait(10)
             except subprocess.TimeoutExpired:
                 self.proc.kill()
                 self.proc.wait(5)
         self.log.close()
+        files = {}
+        for pattern in keep:
+            for path in sorted(Path(self.workdir).glob(pattern)):
+                files[f"file:{pattern}"] = file_messages(path, Path(self.workdir))
         shutil.rmtree(self.workdir, ignore_errors=True)
+        return files
+
+
+_DATE = re.compile(r"\d{8,14}")
+
+
+def file_messages(path: Path, root: Path) -> list[str]:
+    """A file the server wrote (a keepaway ``.kwy`` log), as messages the comparison reads.
+
+    ``(name "…")`` with the run's date replaced by ``DATE``; each comment line as
+    ``(comment "…")``; each other line's tab-separated fields as ``(row …)``, so that every
+    field is a value of its own.
+    """
+    out = ['(name "' + _DATE.sub("DATE", str(path.relative_to(root))) + '")']
+    for line in path.read_text(encoding="latin-1").splitlines():
+        if line.startswith("#"):
+            out.append('(comment "' + line.replace('"', "'") + '")')
+        elif line.strip():
+            out.append("(row " + " ".join(line.split("\t")) + ")")
+    return out
 
 
 class Client:
@@ -327,6 +353,8 @@ def play(scenario: dict[str, Any], command: Sequence[str], seed: int | None = No
                 to_init = text.startswith("@init:")
                 c = clients[name]
                 c.send(text.removeprefix("@init:"), to_init_port=to_init)
+                if c.kind in ("player", "goalie") and text.startswith("(bye"):
+                    c.expects_think = False  # it has left: no more (think) for it
                 if (c.kind in ("trainer", "olcoach") and c.addr is not None
                         and re.match(r"\(eye (on|off)\)", text)):
                     c.expects_think = text.startswith("(eye on")
@@ -341,7 +369,10 @@ def play(scenario: dict[str, Any], command: Sequence[str], seed: int | None = No
     finally:
         for c in clients.values():
             c.sock.close()
-        server.close()
+        files = server.close(scenario.get("keep_files", []))
+    end = int(scenario["cycles"]) + 1
+    for name, texts in files.items():
+        record[name] = [[end, text] for text in texts]
     return record
 
 

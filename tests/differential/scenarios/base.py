@@ -5,7 +5,7 @@
 goalie, trainer, olcoach or monitor —, ``init`` line, ``connect`` phase), ``script``
 (``[phase, client, text]`` sent in that think phase; ``@init:`` sends to the client's init port)
 and optionally ``period`` (trials of that many phases: random fields are compared as
-distributions across trials).
+distributions across trials), ``runs`` and ``keep_files`` (see :func:`scenario`).
 """
 
 from __future__ import annotations
@@ -52,15 +52,24 @@ class Script:
 
 def scenario(name: str, covers: str, clients: list[dict[str, Any]], script: Script,
              cycles: int, params: list[str] | None = None, period: int | None = None,
-             runs: int | None = None) -> Scenario:
+             runs: int | None = None, keep_files: list[str] | None = None,
+             chance_sees: list[list[Any]] | None = None) -> Scenario:
     """``period``: trials of that many phases (their draws compared as distributions);
-    ``runs``: reference runs to capture when two may well repeat a coin toss."""
+    ``runs``: reference runs to capture when two may well repeat a coin toss; ``keep_files``:
+    glob patterns of files the server writes in its working directory (a ``.kwy`` log), read
+    when it has stopped and compared like messages (``runner.file_messages``); ``chance_sees``:
+    ``[client, time]`` pairs whose ``see`` shows a field rcssserver set by a coin toss (the
+    keepaway reset), taken as draws (``compare.compare``)."""
     out: Scenario = {"name": name, "covers": covers, "params": params or [], "cycles": cycles,
                      "clients": clients, "script": script.items}
     if period:
         out["period"] = period
     if runs:
         out["runs"] = runs
+    if keep_files:
+        out["keep_files"] = keep_files
+    if chance_sees:
+        out["chance_sees"] = chance_sees
     return out
 
 
