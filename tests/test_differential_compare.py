@@ -53,3 +53,15 @@ def test_randomness_is_decided_over_all_reference_runs() -> None:
     # the first two runs agree: with only those, "r" would be a mismatch everywhere
     assert compare(refs[:2], _tossed("r")).mismatched > 0
     assert compare(refs, _tossed("r")).mismatched == 0
+
+
+def test_json_documents_are_compared_value_by_value() -> None:
+    from tests.differential.compare import message_leaves
+
+    doc = '{"show":{"time":3,"stime":2,"ball":{"x":0.1,"y":-5},"players":[{"a":true},{"b":null}]}}'
+    out = message_leaves("mon", 4, [doc])
+    assert out == {"mon|p4|show#0|/time": "3", "mon|p4|show#0|/stime": "2",
+                   "mon|p4|show#0|/ball/x": "0.1", "mon|p4|show#0|/ball/y": "-5",
+                   "mon|p4|show#0|/players#0/a": "true", "mon|p4|show#0|/players#1/b": "null"}
+    # the stoppage time at time 0 counts the idle cycles before the runner connected
+    assert "mon|p0|msg#0|/stime" not in message_leaves("mon", 0, ['{"msg":{"time":0,"stime":5}}'])

@@ -150,3 +150,38 @@ def test_send_comms_copies_referee_and_player_messages_to_monitors(match) -> Non
     m.command("l", 2, "(say hi)")
     msgs = [t for t in texts(m, sock) if t.startswith("(msg")]
     assert msgs == ['(msg 0 1 "(referee play_on)")', '(msg 0 1 "((player A 2) hi)")']
+
+
+def test_json_monitor_documents(match) -> None:
+    """(dispinit version -1): one JSON document per datagram (server/logs/monitor_json.py);
+    compared value by value with rcssserver in the differential scenario monitor_json."""
+    import json
+
+    m = match(2, 1)
+    sock, mon = monitor(m, -1)
+    init = texts(m, sock)
+    docs = [json.loads(t) for t in init]
+    assert list(docs[0]) == ["server_param"] and "random_seed" not in docs[0]["server_param"]
+    assert docs[0]["server_param"]["keepaway"] is False
+    assert docs[0]["server_param"]["ball_decay"] == 0.94
+    assert list(docs[1]) == ["player_param"]
+    assert [d["player_type"]["id"] for d in docs[2:]] == list(range(int(m.st.pp.player_types)))
+    m.mode("play_on")
+    m.ball(1.23456, -7.5, 0.5, 0)
+    m.step(1)
+    shows = [json.loads(t)["show"] for t in texts(m, sock) if t.startswith('{"show"')]
+    show = shows[-1]
+    assert show["mode"] == "play_on" and show["team"]["l"] == {"name": "A", "score": 0}
+    assert show["ball"]["x"] == 1.7346  # moved one step, quantised to 0.0001
+    assert len(show["players"]) == 22 and "kick" not in show["players"][0]
+    m.st._client_message(mon, b"(foo)\0")
+    msgs = [json.loads(t)["msg"] for t in texts(m, sock)]
+    assert msgs[-1]["message"] == "(error illegal_command_form)" and msgs[-1]["board"] == 1
+
+
+@pytest.mark.parametrize("version", ["-2", "0", "6", "-1e300"])
+def test_json_neighbour_versions_refused(match, version) -> None:
+    m = match(1, 0)
+    sock = m.endpoint()
+    m.st._on_player_port(f"(dispinit version {version})\0".encode(), sock.getsockname())
+    assert texts(m, sock) == ["(error illegal_client_version)"]

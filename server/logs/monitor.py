@@ -24,6 +24,7 @@ import numpy as np
 
 from protocol.init_messages import player_param_message, player_type_message, server_param_message
 from protocol.numfmt import datagram, fmt
+from server.logs.monitor_json import msg_document, param_documents, show_document
 from server.net.compression import scanf_level
 from server.net.init_parser import c_int
 from server.physics.world import LEFT, NUM_SLOTS, SLOT_SIDE, SLOT_UNUM, slot_of
@@ -155,10 +156,14 @@ class MonitorHub:
 
     # -------------------------------------------------------------- init
     def send_init(self, mon: MonitorClient) -> None:
-        """Monitor::sendInit: the parameter messages to a v3+ monitor."""
+        """Monitor::sendInit: the parameter messages to a v3+ or JSON monitor."""
+        st = self.st
+        if mon.version < 0:
+            for text in param_documents(st.sp, st.pp, st.player_types):
+                st.send(mon, text)
+            return
         if mon.version < 3:
             return
-        st = self.st
         for text in param_messages(st.sp, st.pp, st.player_types):
             st.send(mon, text)
 
@@ -167,11 +172,13 @@ class MonitorHub:
         st = self.st
         w = st.world
         key = (w.time, w.stoppage_time)
-        v = min(max(int(version), 1), 5)
+        v = -1 if version < 0 else min(max(int(version), 1), 5)
         hit = self._cache.get(v)
         if hit is not None and hit[0] == key:
             return hit[1]
-        if v >= 3:
+        if v < 0:
+            data = datagram(show_document(st))
+        elif v >= 3:
             text = (f"(show {w.time} (pm {PLAY_MODE_ID[w.play_mode]}) (tm {team_text(st)})"
                     f"{show_body(st, v)})")
             data = datagram(text)
@@ -197,7 +204,9 @@ class MonitorHub:
 
     def send_msg(self, mon: MonitorClient, board: int, msg: str) -> None:
         st = self.st
-        if mon.version >= 3:
+        if mon.version < 0:
+            st.send(mon, msg_document(st.world.time, st.world.stoppage_time, board, msg))
+        elif mon.version >= 3:
             st.send(mon, f'(msg {st.world.time} {board} "{msg}")')
         else:
             size = 2048 if mon.version < 2 else 2052

@@ -22,6 +22,7 @@ statistic with enough samples, or our values within the references' spread with 
 
 from __future__ import annotations
 
+import json
 import math
 import re
 from collections import defaultdict
@@ -107,6 +108,49 @@ def leaves(node: list[Any], path: str = "") -> dict[str, str]:
     return out
 
 
+def json_leaves(node: Any, path: str = "") -> dict[str, str]:
+    """Every value of a JSON document (a JSON monitor's or game log's) under its key path;
+    list items by index; numbers as the server printed them (the text is re-read with
+    ``parse_float=str``, so 0.1 stays "0.1"), ``true``/``false``/``null`` as in the text."""
+    out: dict[str, str] = {}
+    if isinstance(node, dict):
+        for k, v in node.items():
+            out.update(json_leaves(v, f"{path}/{k}"))
+    elif isinstance(node, list):
+        for i, v in enumerate(node):
+            out.update(json_leaves(v, f"{path}#{i}"))
+        if not node:
+            out[path] = "[]"
+    elif node is None:
+        out[path] = "null"
+    elif isinstance(node, bool):
+        out[path] = "true" if node else "false"
+    else:
+        out[path] = str(node)
+    return out
+
+
+def _json_doc(text: str) -> tuple[str, dict[str, str]] | None:
+    """(head, leaves) of a one-key JSON document, or None if ``text`` is not one.
+
+    The stoppage time at time 0 (before kick-off) counts the cycles the server idled through
+    before the runner's trainer connected (no client controls it; the S-expression messages do
+    not carry it), so it is left out there.
+    """
+    if not text.startswith("{"):
+        return None
+    try:
+        doc = json.loads(text, parse_float=str, parse_int=str)
+    except ValueError:
+        return None
+    if not isinstance(doc, dict) or len(doc) != 1:
+        return None
+    head, body = next(iter(doc.items()))
+    if isinstance(body, dict) and body.get("time") == "0":
+        body.pop("stime", None)
+    return head, json_leaves(body)
+
+
 def message_leaves(client: str, phase: int, texts: list[str]) -> dict[str, str]:
     """Keyed leaves of the messages a client got in one phase (see the module docstring)."""
     out: dict[str, str] = {}
@@ -120,8 +164,11 @@ def message_leaves(client: str, phase: int, texts: list[str]) -> dict[str, str]:
         text = text.removeprefix("(zlib)")
         m = _TIMED.match(text)
         anchor = f"t{m.group(2)}" if m else f"p{phase}"
-        tree = parse(text)
-        if tree is None or len(tree) != 1 or isinstance(tree[0], str):
+        doc = _json_doc(text)
+        tree = parse(text) if doc is None else None
+        if doc is not None:
+            head, body = doc
+        elif tree is None or len(tree) != 1 or isinstance(tree[0], str):
             head, body = "RAW", {"/text": text}
         else:
             head = _head(tree[0])
