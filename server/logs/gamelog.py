@@ -11,6 +11,12 @@ writes ``(msg T 1 "(result YYYYMMDDhhmm L_SL-vs-R_SR)")`` and a last team line.
 The RCL has one line per received client datagram (``T,S\\tRecv TEAM_UNUM: text``,
 ``Recv Coach:``, ``Recv TEAM_Coach:``) and per referee message (``T,S\\t(referee msg)``).
 
+``game_log_version=-1`` writes the JSON game log instead: one JSON array per file, ``[`` then
+``{"version":"19.0.0"}``, ``{"timestamp":"<start, %FT%T%z>"}``, the parameter documents and then
+the playmode, team, show and msg documents of :mod:`server.logs.monitor_json` (shows without
+mode and team, with the command counts), each after ``,\n``; closing adds the last team
+document and ``\n]``.
+
 Both files are written as ``incomplete.rcg`` / ``incomplete.rcl`` (or the fixed names with
 ``*_log_fixed``) in ``game_log_dir`` / ``text_log_dir`` and renamed at the end to
 ``[date]LEFT_SL-vs-RIGHT_SR.rcg`` (``log_date_format`` of the stadium's start time when
@@ -27,7 +33,16 @@ import time as _time
 from pathlib import Path
 from typing import IO, TYPE_CHECKING, Any
 
+from protocol.param_table import RCSS_VERSION
 from server.logs.monitor import MSG_BOARD, param_messages, show_body, team_text
+from server.logs.monitor_json import (
+    msg_document,
+    param_documents,
+    play_mode_document,
+    show_document,
+    team_document,
+    team_graphic_document,
+)
 
 if TYPE_CHECKING:  # pragma: no cover
     from server.stadium import Stadium
@@ -78,6 +93,7 @@ class GameLogger:
     def __init__(self, stadium: Stadium, start_time: float | None = None) -> None:
         self.st = stadium
         sp = stadium.sp
+        self.json = int(sp.game_log_version) == -1
         self.start_time = _time.time() if start_time is None else start_time
         self.game: IO[str] | None = None
         self.text: IO[str] | None = None
@@ -88,15 +104,22 @@ class GameLogger:
         self._teams: tuple[Any, ...] = ((None, None), (0, 0))
         self._wrote_final = False
         if sp.game_logging:
-            if self.version not in (4, 5, 6):
-                raise ValueError(f"game_log_version {self.version} is not supported (4, 5, 6)")
+            if self.version not in (4, 5, 6, -1):
+                raise ValueError(f"game_log_version {self.version} is not supported "
+                                 "(4, 5, 6, -1)")
             name = (str(sp.game_log_fixed_name) if sp.game_log_fixed else "incomplete") + ".rcg"
             level = int(sp.game_log_compression)
             self.game_path = Path(str(sp.game_log_dir)) / (name + (".gz" if level > 0 else ""))
             self.game = _open(self.game_path, level)
-            self.game.write(f"ULG{self.version}\n")
-            for text in param_messages(sp, stadium.pp, stadium.player_types):
-                self.game.write(text + "\n")
+            if self.json:
+                stamp = _time.strftime("%Y-%m-%dT%H:%M:%S%z", _time.localtime(self.start_time))
+                self.game.write(f'[\n{{"version":"{RCSS_VERSION}"}},\n{{"timestamp":"{stamp}"}}')
+                for text in param_documents(sp, stadium.pp, stadium.player_types):
+                    self.game.write(",\n" + text)
+            else:
+                self.game.write(f"ULG{self.version}\n")
+                for text in param_messages(sp, stadium.pp, stadium.player_types):
+                    self.game.write(text + "\n")
             self.game.flush()
         if sp.text_logging:
             name = (str(sp.text_log_fixed_name) if sp.text_log_fixed else "incomplete") + ".rcl"
@@ -161,12 +184,19 @@ class GameLogger:
         """Logger::writeMsgToGameLog: ``(msg T board "text")`` (forced, or record_messages)."""
         if self.game is None or not (force or self.st.sp.record_messages):
             return
-        self.game.write(f'(msg {self.st.world.time} {board} "{text.replace(chr(10), " ")}")\n')
+        w = self.st.world
+        if self.json:
+            self.game.write(",\n" + msg_document(w.time, w.stoppage_time, board, text))
+            return
+        self.game.write(f'(msg {w.time} {board} "{text.replace(chr(10), " ")}")\n')
 
     def team_graphic(self, side: int, x: int, y: int, xpm: list[str]) -> None:
         """Logger::writeTeamGraphic: one tile of a team's graphic, as SerializerMonitorStdv1
         writes it (its outer parenthesis is never closed)."""
         if self.game is None:
+            return
+        if self.json:
+            self.game.write(",\n" + team_graphic_document(side, x, y, xpm))
             return
         tile = " ".join('"' + row.replace("\t", " ") + '"' for row in xpm)
         self.msg(MSG_BOARD, f"(team_graphic_{'l' if side == 0 else 'r'} ({x} {y} {tile})",
@@ -189,13 +219,18 @@ class GameLogger:
         assert self.game is not None
         if self._pm != w.play_mode:
             self._pm = w.play_mode
-            self.game.write(f"(playmode {w.time} {w.play_mode})\n")
+            self.game.write(",\n" + play_mode_document(st) if self.json
+                            else f"(playmode {w.time} {w.play_mode})\n")
         pen = st.referee.penalty
         teams = (tuple(w.team_names), (int(w.score[0]), int(w.score[1])),
                  (pen[0][0], pen[0][1], pen[1][0], pen[1][1]))
         if teams != self._teams:
             self._teams = teams
-            self.game.write(f"(team {w.time} {team_text(st)})\n")
+            self.game.write(",\n" + team_document(st) if self.json
+                            else f"(team {w.time} {team_text(st)})\n")
+        if self.json:
+            self.game.write(",\n" + show_document(st, monitor=False))
+            return
         self.game.write(f"(show {w.time}{show_body(st, self.version - 1)})\n")
 
     def flush(self) -> None:
@@ -224,7 +259,8 @@ class GameLogger:
                 os.replace(self.text_path, new)
                 self.text_path = new
         if self.game is not None:
-            self.game.write(f"(team {st.world.time} {team_text(st)})\n")
+            self.game.write(",\n" + team_document(st) + "\n]\n" if self.json
+                            else f"(team {st.world.time} {team_text(st)})\n")
             self.game.close()
             self.game = None
             if not sp.game_log_fixed and self.game_path is not None:

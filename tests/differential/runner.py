@@ -151,18 +151,24 @@ class Server:
 
 
 _DATE = re.compile(r"\d{8,14}")
+_STAMP = re.compile(r'"timestamp":"[^"]*"')
+_RESULT = re.compile(r"\(result \d+ ")
 
 
 def file_messages(path: Path, root: Path) -> list[str]:
     """A file the server wrote (a keepaway ``.kwy`` log), as messages the comparison reads.
 
     ``(name "…")`` with the run's date replaced by ``DATE``; each comment line as
-    ``(comment "…")``; each other line's tab-separated fields as ``(row …)``, so that every
-    field is a value of its own.
+    ``(comment "…")``; a JSON document (a line of a JSON game log) as it is, with its
+    timestamp and result date replaced; each other line's tab-separated fields as
+    ``(row …)``, so that every field is a value of its own.
     """
     out = ['(name "' + _DATE.sub("DATE", str(path.relative_to(root))) + '")']
     for line in path.read_text(encoding="latin-1").splitlines():
-        if line.startswith("#"):
+        if line.startswith("{"):  # a JSON game log: one document a line, "," after each
+            out.append(_STAMP.sub('"timestamp":"TIMESTAMP"', _RESULT.sub(
+                r"(result DATE ", line.removesuffix(","))))
+        elif line.startswith(("#", "[", "]")):
             out.append('(comment "' + line.replace('"', "'") + '")')
         elif line.strip():
             out.append("(row " + " ".join(line.split("\t")) + ")")
