@@ -97,27 +97,41 @@ def test_live_page_shows_the_game_where_the_server_says(tmp_path: Path, chromium
         finally:
             stop_all(teams)
             recorder.close()
-    assert checked >= 8  # of 22: the others stood too close to a neighbour or the ball
+    assert checked >= 8  # of 22, over a few frames: the others stood crowded
 
 
-def _check_drawn_positions(page, recorder: ShowRecorder) -> int:
-    """Snapshots until one shows 22 players of a cycle the recorder has; returns how many
-    players were checked (position, canvas point and colour)."""
+def _check_drawn_positions(page, recorder: ShowRecorder, want: int = 8) -> int:
+    """Snapshots of 22-player frames of cycles the recorder has, until ``want`` distinct players
+    were checked (position, canvas point and colour) or 30 s pass; returns how many were.
+
+    A player standing near another or the ball cannot have its colour sampled; on a loaded
+    machine the game is still near its kick-off formation (crowded), so one frame is not enough.
+    """
     colors = page.evaluate("() => window.monitor.colors")
     deadline = time.monotonic() + 30
-    while True:
+    checked: set[tuple[str, int]] = set()
+    frames = 0
+    while len(checked) < want and time.monotonic() < deadline:
         snap = page.evaluate(SNAPSHOT)
-        if (snap and len(snap["players"]) == 22 and snap["t"] in recorder.shows
+        if not (snap and len(snap["players"]) == 22 and snap["t"] in recorder.shows
                 and snap["t"] > 0):
-            break
-        assert time.monotonic() < deadline, f"no 22-player frame recorded: {snap and snap['t']}"
-        time.sleep(0.1)
-    truth = recorder.shows[snap["t"]]
+            time.sleep(0.1)
+            continue
+        frames += 1
+        checked |= _check_frame(snap, recorder.shows[snap["t"]], colors)
+        time.sleep(0.3)
+    assert frames, "no 22-player frame recorded"
+    return len(checked)
+
+
+def _check_frame(snap: dict, truth: list, colors: dict) -> set[tuple[str, int]]:
+    """Every drawn player where the server put it; the uncrowded ones in their team's colour
+    (returned)."""
     w, h = snap["w"], snap["h"]
     scale = min(w / 115.0, h / 78.0)
     r = snap["radius"]
     drawn = snap["players"]
-    checked = 0
+    checked = set()
     for p in drawn:
         key = ("lr"[p["side"]], p["unum"])
         # one of the recorded shows of that cycle (a stopped clock repeats a cycle) has it there
@@ -135,7 +149,7 @@ def _check_drawn_positions(page, recorder: ShowRecorder) -> int:
         assert want in {hex_rgb(colors[k]) for k in ("left", "leftGoalie", "right",
                                                      "rightGoalie")}
         assert all(abs(a - b) <= 2 for a, b in zip(p["rgb"], want, strict=True)), (key, p, want)
-        checked += 1
+        checked.add(key)
     return checked
 
 
