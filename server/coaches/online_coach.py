@@ -30,6 +30,7 @@ import re
 from collections import deque
 from typing import TYPE_CHECKING, Any
 
+from protocol import clang
 from server.net.compression import scanf_level
 from server.net.init_parser import c_int, scan_say_message
 from server.physics.world import DISCARD, GOALIE, LEFT, RIGHT, SLOT_SIDE, STAND, TEAM_SIZE, slot_of
@@ -150,7 +151,7 @@ class _Windows:
         self.freeform_allowed = int(sp.say_coach_cnt_max)
         self.left = {k: -1 for k in _CLANG_TYPES[1:]}
         self.update_time = -1
-        self.queue: deque[tuple[int, str, int, int]] = deque()
+        self.queue: deque[tuple[int, clang.Message]] = deque()
 
 
 class OnlineCoaches:
@@ -220,16 +221,18 @@ class OnlineCoaches:
         win = self.windows[side]
         n = int(st.sp.clang_mess_per_cycle)
         while n > 0 and win.queue:
-            t_recv, text, vmin, vmax = win.queue[0]
+            t_recv, msg = win.queue[0]
             if w.play_mode != "play_on" or w.time - t_recv >= int(st.sp.clang_mess_delay):
                 win.queue.popleft()
-                self._deliver(side, text, vmin, vmax)
+                self._deliver(side, msg, t_recv)
                 n += 1  # rcssserver's loop counts up: every due message goes out
             else:
                 break
 
-    def _deliver(self, side: int, text: str, vmin: int, vmax: int) -> None:
-        """Stadium::sendCoachStdAudio to the coach's own players, and the game log."""
+    def _deliver(self, side: int, msg: clang.Message, t_recv: int) -> None:
+        """Stadium::sendCoachStdAudio to the coach's own players (the message as rcssserver
+        prints it, or ``(unsupported_clang)`` by the player's clang range), and the game log
+        (with the time the coach said it)."""
         st = self.st
         t = st.world.time
         name = _SIDE_NAME[side]
@@ -237,9 +240,10 @@ class OnlineCoaches:
             c = st.players[s]
             if int(SLOT_SIDE[s]) != side or not st.world.active[s]:
                 continue
-            msg = text if _supported(vmin, vmax, c.clang_min, c.clang_max) else "(unsupported_clang)"
-            st.send(c, f"(hear {t} {name} {msg})")
-        st.logger.coach_say(name, f"{t} {text}")
+            heard = (msg.text if clang.supported(msg.min_ver, msg.max_ver, c.clang_min,
+                                                  c.clang_max) else "(unsupported_clang)")
+            st.send(c, f"(hear {t} {name} {heard})")
+        st.logger.coach_say(name, f"{t_recv} {msg.text}")
 
     # -------------------------------------------------------------- commands
     def execute(self, coach: CoachClient, text: str) -> None:
@@ -322,7 +326,6 @@ class OnlineCoaches:
     def _say(self, coach: CoachClient, side: int, text: str) -> None:
         st = self.st
         win = self.windows[side]
-        body = re.match(r"\s*\(\s*say\s+(.*?)\s*\)\s*$", text, re.S)
         if coach.version < 7.0:
             if st.world.play_mode == "play_on":
                 st.send(coach, "(warning cannot_say_while_playon)")
@@ -336,12 +339,14 @@ class OnlineCoaches:
             else:
                 st.send(coach, "(error said_too_many_messages)")
             return
-        parsed = _parse_clang(body.group(1) if body else "", int(st.sp.say_coach_msg_size))
-        if parsed is None:
+        msg = clang.parse(text, int(st.sp.say_coach_msg_size))
+        if msg is None:
             st.send(coach, "(error could_not_parse_say)")
             return
-        kind, canonical, vmin, vmax = parsed
+        kind = msg.kind
         queue = False
+        if kind == "unsupported":
+            return  # rcssserver's switch has no case for it: no answer, nothing queued
         if kind == "freeform":
             if not self.can_send_freeform():
                 st.send(coach, "(error cannot_say_freeform_while_playon)")
@@ -358,7 +363,7 @@ class OnlineCoaches:
         else:
             st.send(coach, f"(error said_too_many_{kind}_messages)")
         if queue:
-            win.queue.append((st.world.time, canonical, vmin, vmax))
+            win.queue.append((st.world.time, msg))
             st.send(coach, "(ok say)")
 
     # -------------------------------------------------------------- substitutions
@@ -473,45 +478,3 @@ def _xpm_size(rows: list[str]) -> tuple[int, int] | None:
     if len(rows) != 1 + ncol + hgt or any(len(r) != wdt * cpp for r in rows[1 + ncol:]):
         return None
     return wdt, hgt
-
-
-def _balanced(text: str) -> bool:
-    depth = 0
-    in_str = False
-    for ch in text:
-        if ch == '"':
-            in_str = not in_str
-        elif not in_str:
-            depth += (ch == "(") - (ch == ")")
-            if depth < 0:
-                return False
-    return depth == 0 and not in_str
-
-
-def _parse_clang(text: str, freeform_size: int) -> tuple[str, str, int, int] | None:
-    """(kind, the text players hear, min version, max version) or None if it does not parse.
-
-    Versions are those rcssserver's grammar gives each message: freeform (8, 7), i.e. heard by
-    players whose clang range holds 7 or 8."""
-    m = re.fullmatch(r'\(\s*freeform\s+"([^"]*)"\s*\)', text.strip(), re.S)
-    if m:
-        if len(m.group(1)) > freeform_size:
-            return None
-        return "freeform", f'(freeform "{m.group(1)}")', 8, 7
-    m = re.fullmatch(r"\(\s*(info|advice|define|meta|rule|del)\b(.*)\)", text.strip(), re.S)
-    if not m or not _balanced(text):
-        return None
-    canonical = re.sub(r"\s+", " ", text.strip())
-    canonical = re.sub(r"\(\s+", "(", canonical)
-    canonical = re.sub(r"\s+\)", ")", canonical)
-    # the message rules' setVer in rcssserver's grammar (tokens inside may change it there)
-    vmin, vmax = {"meta": (7, 7), "define": (8, 7), "info": (7, 7),
-                  "advice": (7, 7)}.get(m.group(1), (8, 8))
-    return m.group(1), canonical, vmin, vmax
-
-
-def _supported(vmin: int, vmax: int, cmin: int, cmax: int) -> bool:
-    """rcss::clang::Msg::isSupported for a player's (clang (ver cmin cmax))."""
-    if vmin >= vmax:
-        return (cmin <= vmax <= cmax) or (cmin <= vmin <= cmax)
-    return cmin <= vmin and cmax >= vmax

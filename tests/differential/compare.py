@@ -95,7 +95,8 @@ def leaves(node: list[Any], path: str = "") -> dict[str, str]:
             atom_index += 1
         else:
             h = _head(child)
-            if child and not isinstance(child[0], str) and child[0] and child[0][0] in _ANON:
+            if (child and not isinstance(child[0], str) and child[0]
+                    and isinstance(child[0][0], str) and child[0][0] in _ANON):
                 # a seen player (or a far, unnamed object): its team and number may be seen or
                 # not, so it is keyed by its rank among the objects of its kind
                 h = child[0][0]

@@ -80,13 +80,15 @@ MALFORMED = [
 
 def _clang_messages() -> dict:
     s = Script()
+    # one player's (clang) a phase: rcssserver reads the players' sockets in an order it
+    # shuffles, and the coach is told of each in that order
     s.at(0, "a1", "(clang (ver 7 8))")
-    s.at(0, "a2", "(clang (ver 1 6))")
-    s.at(0, "a4", "(clang (ver 8 8))")
-    s.at(0, "a5", "(clang (ver 7 7))")
     s.at(0, "b1", "(clang (ver 7 8))")
     s.at(0, "coach_l", "(eye on)")
-    s.at(1, "a3", "(clang)", "(clang (ver 7))", "(clang (ver a b))", "(clang ver 7 8)",
+    s.at(1, "a2", "(clang (ver 1 6))")
+    s.at(2, "a4", "(clang (ver 8 8))")
+    s.at(3, "a5", "(clang (ver 7 7))")
+    s.at(4, "a3", "(clang)", "(clang (ver 7))", "(clang (ver a b))", "(clang ver 7 8)",
          "(clang (ver 9 8))(clang (ver 8 9))")
     for k, text in enumerate(VALID):
         s.at(2 + k // 4, "coach_l", text)
@@ -132,6 +134,7 @@ def _clang_windows() -> dict:
     s.at(22, "trainer", "(change_mode free_kick_l)")
     s.at(23, "coach_l", *kinds, *kinds, '(say (freeform "c"))')
     s.at(23, "coach_r", '(say (freeform "ff"))')
+    s.at(24, "coach_r", '(say (freeform "ff"))', '(say (freeform "ff"))')  # over cnt_max
     clients = [trainer(15), player("a1", "Left", 15), player("b1", "Right", 15),
                olcoach("coach_l", "Left", 15), olcoach("coach_r", "Right", 15)]
     return scenario("clang_windows", "the online coach's CLang allowances in play_on: "
