@@ -7,4 +7,6 @@
 * :mod:`protocol.player_types` -- heterogeneous player types, exactly as rcssserver draws them
 * :mod:`protocol.init_messages` -- ``(server_param ...)``, ``(player_param ...)``,
   ``(player_type ...)`` for each protocol version
+* :mod:`protocol.clang` -- the coach language (CLang 7-8): rcssserver's grammar and its printed
+  form of a message (``parse``, ``supported``)
 """

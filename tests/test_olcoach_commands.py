@@ -169,13 +169,15 @@ def test_clang_versions_decide_what_players_hear(match) -> None:
     for u in (2, 3):
         m.inbox("l", u)
     m.coach(coach, "(say (meta (ver 8)))")  # meta is CLANG 7
-    m.coach(coach, "(say (del {1 2}))")  # del is CLANG 8
+    m.coach(coach, "(say (delete (r1 r2)))")  # delete is CLANG 8
+    m.coach(coach, "(say (del {1 2}))")  # no such message (clang_malformed)
+    assert texts(m, sock)[-3:] == ["(ok say)", "(ok say)", "(error could_not_parse_say)"]
     m.step(1)  # outside play_on every queued message goes out at once
     heard2, heard3 = m.inbox("l", 2), m.inbox("l", 3)
     assert "(hear 0 online_coach_left (meta (ver 8)))" in heard2
     assert "(hear 0 online_coach_left (unsupported_clang))" in heard3
-    assert "(hear 0 online_coach_left (del {1 2}))" in heard2
-    assert "(hear 0 online_coach_left (del {1 2}))" in heard3
+    assert "(hear 0 online_coach_left (delete (r1 r2)))" in heard2
+    assert "(hear 0 online_coach_left (delete (r1 r2)))" in heard3
 
 
 def test_change_player_type_goalie_only_when_the_team_has_none(match) -> None:

@@ -4,18 +4,16 @@ Stadium::substitute / assignPlayerTypes / broadcastSubstitution).
 ``OnlineCoaches.execute(coach, text)`` runs one datagram of an online coach: look, eye,
 team_names, check_ball, say, change_player_type(s), team_graphic, compression, bye, done.
 ``(change_player_type U goalie)`` makes a field player the goalie of a team that has none.
-``say`` from a v7+ coach is a CLANG message: ``(say (freeform "..."))`` is checked against
-say_coach_msg_size (rcssserver's freeformMsgSize) and the freeform windows (freeform_wait_period
-and freeform_send_period in play_on, say_coach_cnt_max messages, more each full game); info,
-advice, define, meta,
-rule and del against their clang_*_win counts per clang_win_size cycles.  Accepted messages
-wait in a queue and go out to the coach's own players after clang_mess_delay cycles in
-play_on (at once otherwise), at most clang_mess_per_cycle a cycle, as
-``(hear T online_coach_left MSG)``; a player whose ``(clang (ver MIN MAX))`` range does not
-cover the message's version hears ``(unsupported_clang)``.  Only freeform messages are checked
-word by word; the other types are checked for balanced parentheses and forwarded with their
-whitespace collapsed, with the version rcssserver's grammar gives the message type (the
-versions of tokens inside a message are not looked at: the full grammar is not ported).
+``say`` from a v7+ coach is a CLang message, parsed by rcssserver's grammar
+(:mod:`protocol.clang`; anything it refuses gets ``(error could_not_parse_say)``). freeform is
+held to the freeform windows (freeform_wait_period and freeform_send_period in play_on,
+say_coach_cnt_max messages, more each full game); info, advice, define, meta, rule and del, in
+play_on only, to their clang_*_win counts per clang_win_size cycles. Accepted messages wait in
+a queue and go out to the coach's own players after clang_mess_delay cycles in play_on (at once
+otherwise), every due one in the same cycle (rcssserver's loop over clang_mess_per_cycle counts
+up), as ``(hear T online_coach_left MSG)`` with MSG as rcssserver prints the parsed message
+(that is what players get there, not the coach's text); a player whose ``(clang (ver MIN
+MAX))`` range does not cover the message's version range hears ``(unsupported_clang)``.
 
 Substitutions keep rcssserver's per-team counts: at most pt_max players of a type (type 0 free
 with allow_mult_default_type), subs_max substitutions after the first kick-off, none in play_on;
