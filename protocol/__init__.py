@@ -8,5 +8,5 @@
 * :mod:`protocol.init_messages` -- ``(server_param ...)``, ``(player_param ...)``,
   ``(player_type ...)`` for each protocol version
 * :mod:`protocol.clang` -- the coach language (CLang 7-8): rcssserver's grammar and its printed
-  form of a message (``parse``, ``supported``)
+  form of a message (``parse``, ``supported``); :mod:`protocol.clang_lex` its flex rules
 """

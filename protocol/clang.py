@@ -21,42 +21,15 @@ it never raises. :func:`supported` is ``Msg::isSupported`` for a player's ``(cla
 
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass
+
+from protocol.clang_lex import SWAP, g, tokens
 
 __all__ = ["Message", "parse", "supported"]
 
 _UNSET = 0xFFFFFFFF  # (unsigned int)-1, the builder's and a message's first min version
 STR_SIZE = 8
 
-_KEYWORDS = {
-    "say", "hear", "meta", "freeform", "unsupported_clang", "info", "advice", "define",
-    "definec", "defined", "definer", "definea", "ver", "null", "quad", "arc", "pt", "reg", "tri",
-    "rec", "ball", "pos", "home", "bto", "mark", "markl", "oline", "htype", "clear", "true",
-    "false", "ppos", "bpos", "bowner", "and", "or", "not", "playm", "time", "opp_goals",
-    "our_goals", "goal_diff", "unum", "pass", "dribble", "shoot", "hold", "intercept", "tackle",
-    "rule", "all", "delete", "definerule", "model", "direc",
-}
-# keyword -> (token class, value) for the lexer rules that carry a value
-_VALUED = {
-    "online_coach_left": ("SIDE", 1), "online_coach_right": ("SIDE", -1),
-    "p": ("BMOVE", 1), "d": ("BMOVE", 2), "c": ("BMOVE", 3), "s": ("BMOVE", 4),
-    "do": ("DODONT", "do"), "dont": ("DODONT", "dont"), "our": ("TEAM", "our"),
-    "opp": ("TEAM", "opp"), "on": ("ONOFF", "on"), "off": ("ONOFF", "off"),
-}
-_PLAY_MODES = {"bko", "time_over", "play_on", "ko_our", "ko_opp", "ki_our", "ki_opp", "fk_our",
-               "fk_opp", "ck_our", "ck_opp", "gk_our", "gk_opp", "gc_our", "gc_opp", "ag_our",
-               "ag_opp"}
-_ALL_WORDS = _KEYWORDS | set(_VALUED) | _PLAY_MODES
-_WORD = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
-_INT = re.compile(r"[+-]?[0-9]+")
-_REAL = re.compile(r"[+-]?[0-9]*\.[0-9]+")
-_EXP = re.compile(r"(?:[+-]?[0-9]*\.[0-9]+|[+-]?[0-9]+)[eE][+-]?[0-9]+")
-_STRING = re.compile(r'"[0-9A-Za-z().+\-*/?<>_ ]+"')
-_SPACE = re.compile(r"[ \t\n]+")
-_OPS = ("<=", ">=", "==", "!=", "<", ">", "+", "-", "*", "/")
-_VAR_FIRST = set("abefghijklmnoqrtuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ_")
-_SWAP = {"<": ">", "<=": ">=", "==": "==", "!=": "!=", ">=": "<=", ">": "<"}
 _BMOVE_CHARS = " pdcs"
 
 
@@ -74,73 +47,6 @@ class Message:
     text: str
     min_ver: int
     max_ver: int
-
-
-def _c_atoi(text: str) -> int:
-    """C's atoi on glibc: strtol saturates at the long range, then the cast keeps 32 bits."""
-    v = max(min(int(text), 2**63 - 1), -(2**63))
-    return (v + 2**31) % 2**32 - 2**31
-
-
-def _g(x: float) -> str:
-    """A double as ``std::ostream <<`` prints it (precision 6, ``%g``)."""
-    return f"{x:g}"
-
-
-def _tokens(text: str) -> list[tuple[str, object]]:
-    """The flex rules: the longest match wins, an earlier rule on a tie (keywords before VAR)."""
-    out: list[tuple[str, object]] = []
-    i, n = 0, len(text)
-    while i < n:
-        m = _SPACE.match(text, i)
-        if m:
-            i = m.end()
-            continue
-        ch = text[i]
-        if ch in "(){}":
-            out.append((ch, ch))
-            i += 1
-            continue
-        word = _WORD.match(text, i)
-        if word:
-            w = word.group()
-            if w in _ALL_WORDS or w[0] in _VAR_FIRST:
-                tok, length = w, len(w)
-            else:  # starts with c, d, p or s: the longest keyword it begins with
-                length = max(k for k in range(1, len(w) + 1) if w[:k] in _ALL_WORDS)
-                tok = w[:length]
-            if tok in _VALUED:
-                out.append(_VALUED[tok])
-            elif tok in _PLAY_MODES:
-                out.append(("PM", tok))
-            elif tok in _KEYWORDS:
-                out.append((tok, tok))
-            else:
-                out.append(("VAR", tok))
-            i += length
-            continue
-        num = max((m for m in (_EXP.match(text, i), _REAL.match(text, i), _INT.match(text, i))
-                   if m), key=lambda m: m.end(), default=None)
-        op = next((o for o in _OPS if text.startswith(o, i)), None)
-        if num and num.end() - i > (len(op) if op else 0):
-            if num.re is _INT:
-                out.append(("INT", _c_atoi(num.group())))
-            else:
-                out.append(("REAL", float(num.group())))
-            i = num.end()
-            continue
-        if op:
-            out.append(("COMP" if op in _SWAP else "ARITH", op))
-            i += len(op)
-            continue
-        s = _STRING.match(text, i)
-        if s:
-            out.append(("STR", s.group()))
-            i = s.end()
-            continue
-        out.append(("ERROR", ch))
-        i += 1
-    return out
 
 
 class _Ver:
@@ -205,8 +111,8 @@ class _Parser:
 
     def num(self) -> str:
         if self.peek() == "INT":
-            return _g(float(self.take("INT")))  # type: ignore[arg-type]
-        return _g(self.take("REAL"))  # type: ignore[arg-type]
+            return g(float(self.take("INT")))  # type: ignore[arg-type]
+        return g(self.take("REAL"))  # type: ignore[arg-type]
 
     def many(self, first: str, rule: object) -> list[str]:
         """One or more of ``rule`` while the next token is ``first``."""
@@ -436,7 +342,7 @@ class _Parser:
             out = f"({head} {op} {self.take('INT')})"
         elif head == "INT":
             value = self.toks[self.i - 1][1]
-            op = _SWAP[str(self.take("COMP"))]
+            op = SWAP[str(self.take("COMP"))]
             what = self.peek()
             if what not in ("time", "opp_goals", "our_goals", "goal_diff"):
                 raise _Fail("comparison")
@@ -526,7 +432,7 @@ def _unum_int(n: int) -> str:
 def parse(command: str, freeform_size: int = 128) -> Message | None:
     """rcss::clang::Parser over a whole ``(say MSG)`` command; None where it fails."""
     try:
-        p = _Parser(_tokens(command), freeform_size)
+        p = _Parser(tokens(command), freeform_size)
         msg = p.command()
         if p.peek() != "EOF":
             return None
