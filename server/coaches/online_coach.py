@@ -4,18 +4,16 @@ Stadium::substitute / assignPlayerTypes / broadcastSubstitution).
 ``OnlineCoaches.execute(coach, text)`` runs one datagram of an online coach: look, eye,
 team_names, check_ball, say, change_player_type(s), team_graphic, compression, bye, done.
 ``(change_player_type U goalie)`` makes a field player the goalie of a team that has none.
-``say`` from a v7+ coach is a CLANG message: ``(say (freeform "..."))`` is checked against
-say_coach_msg_size (rcssserver's freeformMsgSize) and the freeform windows (freeform_wait_period
-and freeform_send_period in play_on, say_coach_cnt_max messages, more each full game); info,
-advice, define, meta,
-rule and del against their clang_*_win counts per clang_win_size cycles.  Accepted messages
-wait in a queue and go out to the coach's own players after clang_mess_delay cycles in
-play_on (at once otherwise), at most clang_mess_per_cycle a cycle, as
-``(hear T online_coach_left MSG)``; a player whose ``(clang (ver MIN MAX))`` range does not
-cover the message's version hears ``(unsupported_clang)``.  Only freeform messages are checked
-word by word; the other types are checked for balanced parentheses and forwarded with their
-whitespace collapsed, with the version rcssserver's grammar gives the message type (the
-versions of tokens inside a message are not looked at: the full grammar is not ported).
+``say`` from a v7+ coach is a CLang message, parsed by rcssserver's grammar
+(:mod:`protocol.clang`; anything it refuses gets ``(error could_not_parse_say)``). freeform is
+held to the freeform windows (freeform_wait_period and freeform_send_period in play_on,
+say_coach_cnt_max messages, more each full game); info, advice, define, meta, rule and del, in
+play_on only, to their clang_*_win counts per clang_win_size cycles. Accepted messages wait in
+a queue and go out to the coach's own players after clang_mess_delay cycles in play_on (at once
+otherwise), every due one in the same cycle (rcssserver's loop over clang_mess_per_cycle counts
+up), as ``(hear T online_coach_left MSG)`` with MSG as rcssserver prints the parsed message
+(that is what players get there, not the coach's text); a player whose ``(clang (ver MIN
+MAX))`` range does not cover the message's version range hears ``(unsupported_clang)``.
 
 Substitutions keep rcssserver's per-team counts: at most pt_max players of a type (type 0 free
 with allow_mult_default_type), subs_max substitutions after the first kick-off, none in play_on;
@@ -30,6 +28,7 @@ import re
 from collections import deque
 from typing import TYPE_CHECKING, Any
 
+from protocol import clang
 from server.net.compression import scanf_level
 from server.net.init_parser import c_int, scan_say_message
 from server.physics.world import DISCARD, GOALIE, LEFT, RIGHT, SLOT_SIDE, STAND, TEAM_SIZE, slot_of
@@ -150,7 +149,7 @@ class _Windows:
         self.freeform_allowed = int(sp.say_coach_cnt_max)
         self.left = {k: -1 for k in _CLANG_TYPES[1:]}
         self.update_time = -1
-        self.queue: deque[tuple[int, str, int, int]] = deque()
+        self.queue: deque[tuple[int, clang.Message]] = deque()
 
 
 class OnlineCoaches:
@@ -220,16 +219,18 @@ class OnlineCoaches:
         win = self.windows[side]
         n = int(st.sp.clang_mess_per_cycle)
         while n > 0 and win.queue:
-            t_recv, text, vmin, vmax = win.queue[0]
+            t_recv, msg = win.queue[0]
             if w.play_mode != "play_on" or w.time - t_recv >= int(st.sp.clang_mess_delay):
                 win.queue.popleft()
-                self._deliver(side, text, vmin, vmax)
+                self._deliver(side, msg, t_recv)
                 n += 1  # rcssserver's loop counts up: every due message goes out
             else:
                 break
 
-    def _deliver(self, side: int, text: str, vmin: int, vmax: int) -> None:
-        """Stadium::sendCoachStdAudio to the coach's own players, and the game log."""
+    def _deliver(self, side: int, msg: clang.Message, t_recv: int) -> None:
+        """Stadium::sendCoachStdAudio to the coach's own players (the message as rcssserver
+        prints it, or ``(unsupported_clang)`` by the player's clang range), and the game log
+        (with the time the coach said it)."""
         st = self.st
         t = st.world.time
         name = _SIDE_NAME[side]
@@ -237,9 +238,10 @@ class OnlineCoaches:
             c = st.players[s]
             if int(SLOT_SIDE[s]) != side or not st.world.active[s]:
                 continue
-            msg = text if _supported(vmin, vmax, c.clang_min, c.clang_max) else "(unsupported_clang)"
-            st.send(c, f"(hear {t} {name} {msg})")
-        st.logger.coach_say(name, f"{t} {text}")
+            heard = (msg.text if clang.supported(msg.min_ver, msg.max_ver, c.clang_min,
+                                                  c.clang_max) else "(unsupported_clang)")
+            st.send(c, f"(hear {t} {name} {heard})")
+        st.logger.coach_say(name, f"{t_recv} {msg.text}")
 
     # -------------------------------------------------------------- commands
     def execute(self, coach: CoachClient, text: str) -> None:
@@ -322,7 +324,6 @@ class OnlineCoaches:
     def _say(self, coach: CoachClient, side: int, text: str) -> None:
         st = self.st
         win = self.windows[side]
-        body = re.match(r"\s*\(\s*say\s+(.*?)\s*\)\s*$", text, re.S)
         if coach.version < 7.0:
             if st.world.play_mode == "play_on":
                 st.send(coach, "(warning cannot_say_while_playon)")
@@ -336,12 +337,14 @@ class OnlineCoaches:
             else:
                 st.send(coach, "(error said_too_many_messages)")
             return
-        parsed = _parse_clang(body.group(1) if body else "", int(st.sp.say_coach_msg_size))
-        if parsed is None:
+        msg = clang.parse(text, int(st.sp.say_coach_msg_size))
+        if msg is None:
             st.send(coach, "(error could_not_parse_say)")
             return
-        kind, canonical, vmin, vmax = parsed
+        kind = msg.kind
         queue = False
+        if kind == "unsupported":
+            return  # rcssserver's switch has no case for it: no answer, nothing queued
         if kind == "freeform":
             if not self.can_send_freeform():
                 st.send(coach, "(error cannot_say_freeform_while_playon)")
@@ -358,7 +361,7 @@ class OnlineCoaches:
         else:
             st.send(coach, f"(error said_too_many_{kind}_messages)")
         if queue:
-            win.queue.append((st.world.time, canonical, vmin, vmax))
+            win.queue.append((st.world.time, msg))
             st.send(coach, "(ok say)")
 
     # -------------------------------------------------------------- substitutions
@@ -473,45 +476,3 @@ def _xpm_size(rows: list[str]) -> tuple[int, int] | None:
     if len(rows) != 1 + ncol + hgt or any(len(r) != wdt * cpp for r in rows[1 + ncol:]):
         return None
     return wdt, hgt
-
-
-def _balanced(text: str) -> bool:
-    depth = 0
-    in_str = False
-    for ch in text:
-        if ch == '"':
-            in_str = not in_str
-        elif not in_str:
-            depth += (ch == "(") - (ch == ")")
-            if depth < 0:
-                return False
-    return depth == 0 and not in_str
-
-
-def _parse_clang(text: str, freeform_size: int) -> tuple[str, str, int, int] | None:
-    """(kind, the text players hear, min version, max version) or None if it does not parse.
-
-    Versions are those rcssserver's grammar gives each message: freeform (8, 7), i.e. heard by
-    players whose clang range holds 7 or 8."""
-    m = re.fullmatch(r'\(\s*freeform\s+"([^"]*)"\s*\)', text.strip(), re.S)
-    if m:
-        if len(m.group(1)) > freeform_size:
-            return None
-        return "freeform", f'(freeform "{m.group(1)}")', 8, 7
-    m = re.fullmatch(r"\(\s*(info|advice|define|meta|rule|del)\b(.*)\)", text.strip(), re.S)
-    if not m or not _balanced(text):
-        return None
-    canonical = re.sub(r"\s+", " ", text.strip())
-    canonical = re.sub(r"\(\s+", "(", canonical)
-    canonical = re.sub(r"\s+\)", ")", canonical)
-    # the message rules' setVer in rcssserver's grammar (tokens inside may change it there)
-    vmin, vmax = {"meta": (7, 7), "define": (8, 7), "info": (7, 7),
-                  "advice": (7, 7)}.get(m.group(1), (8, 8))
-    return m.group(1), canonical, vmin, vmax
-
-
-def _supported(vmin: int, vmax: int, cmin: int, cmax: int) -> bool:
-    """rcss::clang::Msg::isSupported for a player's (clang (ver cmin cmax))."""
-    if vmin >= vmax:
-        return (cmin <= vmax <= cmax) or (cmin <= vmin <= cmax)
-    return cmin <= vmin and cmax >= vmax
