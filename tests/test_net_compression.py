@@ -62,6 +62,9 @@ def test_scanf_level_reads_a_c_int() -> None:
     assert scanf_level("(compression)") is None
     assert scanf_level("(compression x)") is None
     assert scanf_level("(compression 99999999999)") == 1215752191  # long, then cast to int
+    # 5,000 digits: strtol clamps to LONG_MAX (Python's int() would raise past 4,300 digits)
+    assert scanf_level("(compression " + "9" * 5000 + ")") == -1
+    assert scanf_level("(compression -" + "9" * 5000 + ")") == 0
 
 
 def _recv_all(sock: socket.socket, until, timeout: float = 10.0) -> list[bytes]:  # noqa: ANN001

@@ -21,6 +21,8 @@ from __future__ import annotations
 import re
 import zlib
 
+from server.net.init_parser import c_int
+
 __all__ = ["deflate_datagram", "inflate_datagram", "scanf_level", "OFF"]
 
 OFF = -1  # RemoteClient::M_comp_level before any (compression N)
@@ -63,5 +65,4 @@ def scanf_level(text: str) -> int | None:
     m = _SCANF_LEVEL.match(text)
     if not m:
         return None
-    v = max(-(2**63), min(2**63 - 1, int(m.group(1)))) & 0xFFFFFFFF
-    return v - 2**32 if v >= 2**31 else v
+    return c_int(m.group(1))
