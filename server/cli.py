@@ -9,6 +9,7 @@ bad name or value is one line on stderr naming it, exit status 2.
 
 from __future__ import annotations
 
+import gc
 import os
 import signal
 import sys
@@ -185,6 +186,10 @@ def main(argv: list[str] | None = None) -> int:
     except OSError as exc:
         print(f"rolesoccer-server: cannot open sockets: {exc}", file=sys.stderr)
         return 2
+    # Everything loaded so far (numpy, numba and LLVM's objects, the parameter tables: most of
+    # the heap) lives as long as the server: kept out of the collector's full passes, which
+    # would otherwise scan it all and stall a real-time cycle (the fuzz soak check saw 180 ms).
+    gc.freeze()
     # From here a signal, even before trio's receiver is in place (or after it is gone),
     # shuts the game down with its logs finished.
     for sig in _SIGNALS:

@@ -395,7 +395,7 @@ class Stadium:
         self.logger.recv_trainer(self._trainer_init_text)
 
     def _init_monitor(self, version: float, addr: Addr) -> None:
-        if not (1 <= int(version) <= 5):
+        if not 1 <= _int_version(version) <= 5:  # (dispinit version inf) too
             self.send_raw(self.player_sock, "(error illegal_client_version)", addr)
             return
         if self.sp.max_monitors > 0 and len(self.monitors) >= self.sp.max_monitors:

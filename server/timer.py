@@ -30,6 +30,21 @@ MAX_MSEC_WAITED = 25 * 50
 MAX_CYCLES_MISSED = 20
 
 
+def _run(stadium: Stadium, phase: Any) -> None:
+    """Run one phase of one cycle. A bug that some input drove the world into (a ball the
+    trainer moved to nan, say) must not end the match: as for a datagram handler's bug, the
+    exception is said once per kind and the game goes on (the fuzz soak check counts these
+    lines as failures, so they are found, not hidden)."""
+    try:
+        phase()
+    except Exception as exc:  # noqa: BLE001 - one broken phase never stops the server
+        key = f"{type(exc).__name__}: {exc}"
+        if key not in stadium._errors_seen:
+            stadium._errors_seen.add(key)
+            stadium.log(f"error in cycle phase {phase.__name__} at {stadium.world.time}: "
+                        f"{key} (the game goes on)")
+
+
 class _Schedule:
     """The counters both timers keep (c_simt, c_sbt, c_sent, c_svt, c_synch, c_synch_see)."""
 
@@ -53,25 +68,25 @@ class _Schedule:
         """The phases both timers share, in rcssserver's order: step, sense_body, visuals,
         synch visuals, coach visuals (each when its period has come round)."""
         if lcmt >= self.sim * self.c_simt:
-            stadium.new_simulator_step()
+            _run(stadium, stadium.new_simulator_step)
             self.steps += 1
             self.c_simt = 1 if self.q_simt <= self.c_simt else self.c_simt + 1
             self.sent_synch_see = False
         if lcmt >= self.sb * self.c_sbt:
-            stadium.send_sense_body()
+            _run(stadium, stadium.send_sense_body)
             self.c_sbt = int(math.floor(lcmt / self.sb))
             self.c_sbt = 1 if self.q_sbt <= self.c_sbt else self.c_sbt + 1
         if lcmt >= self.send * 0.25 * self.c_sent:
-            stadium.send_visuals()
+            _run(stadium, stadium.send_visuals)
             self.c_sent = int(math.floor(lcmt / (self.send * 0.25)))
             self.c_sent = 1 if self.q_sent <= self.c_sent else self.c_sent + 1
         if not self.sent_synch_see and lcmt >= (self.sim * (self.c_synch_see - 1)
                                                 + float(self.sp.synch_see_offset)):
-            stadium.send_synch_visuals()
+            _run(stadium, stadium.send_synch_visuals)
             self.c_synch_see += 1
             self.sent_synch_see = True
         if lcmt >= self.cv * self.c_svt:
-            stadium.send_coach_messages()
+            _run(stadium, stadium.send_coach_messages)
             self.c_svt = int(math.floor(lcmt / self.cv))
             self.c_svt = 1 if self.q_svt <= self.c_svt else self.c_svt + 1
 
@@ -125,7 +140,7 @@ async def run_synch(stadium: Stadium, max_cycles: int | None = None) -> None:
         if lcmt >= s.sim * (s.c_synch - 1) + float(sp.synch_offset):
             if await think_phase(stadium, state):
                 stadium.alive = False
-            stadium.end_think_phase()
+            _run(stadium, stadium.end_think_phase)
             s.c_synch += 1
         if lcmt >= s.lcm:
             lcmt = 0.0
@@ -142,12 +157,16 @@ async def run_realtime(stadium: Stadium, max_cycles: int | None = None) -> None:
     c_rect = 1
     lcmt = 0.0
     tick = TIMEDELTA / 1000.0
-    next_tick = trio.current_time() + tick
+    last = trio.current_time()
+    next_tick = last + tick
     while stadium.alive:
         await trio.sleep_until(next_tick)
         now = trio.current_time()
-        # Like rcssserver, a late tick advances the virtual clock by the time really elapsed.
-        elapsed_ms = max(TIMEDELTA, (now - (next_tick - tick)) * 1000.0)
+        # Like rcssserver, a late tick advances the virtual clock by the time really elapsed:
+        # since the last tick, not since its deadline, which counted every tick's wake-up delay
+        # twice and, on a loaded machine, ran the game 10-20% fast (cycles of 85 ms).
+        elapsed_ms = round((now - last) * 1000.0, 6)  # no 9.999999 ms ticks from float noise
+        last = now
         next_tick = max(next_tick + tick, now)
         lcmt += elapsed_ms
         if lcmt >= s.sim * s.c_simt:

@@ -340,11 +340,24 @@ class MonitorHub:
             self.send_msg(mon, MSG_BOARD, r)
 
 
+# What rcssserver's (Int16)/(Int32) casts give on x86 for NaN, infinity and doubles outside the
+# int range (cvttsd2si's "integer indefinite"): a trainer may move the ball to inf, and a binary
+# monitor's show must still be built.
+_INDEFINITE = -0x80000000
+
+
+def _c_int(v: float) -> int:
+    f = float(v)
+    if not math.isfinite(f):
+        return _INDEFINITE
+    n = round(f)
+    return n if -0x80000000 <= n < 0x80000000 else _INDEFINITE
+
+
 def _i16(v: float) -> int:
-    n = int(round(float(v))) & 0xFFFF
+    n = _c_int(v) & 0xFFFF
     return n - 0x10000 if n >= 0x8000 else n
 
 
 def _i32(v: float) -> int:
-    n = int(round(float(v))) & 0xFFFFFFFF
-    return n - 0x100000000 if n >= 0x80000000 else n
+    return _c_int(v)

@@ -6,6 +6,13 @@ calls :meth:`Poller.drain`, which reads every ready socket without blocking. Wai
 one ``trio.lowlevel.wait_readable`` on an epoll descriptor that covers all client sockets, so a
 cycle costs one wake-up however many clients there are, not one task per socket.
 
+A drain reads for at most ``DRAIN_BUDGET`` seconds. A client that floods faster than the server
+can parse would otherwise keep the drain going for ever, and the timer, which calls it every
+``recv_step``, would run no cycle at all (the fuzz soak check found a flood stopping the game).
+What is not read waits in the kernel (or is dropped there when the buffer is full, as UDP
+does), and the next drain starts with the socket after the one it stopped at, so a flood on one
+socket cannot starve the others. Below the budget, reading is as before: every datagram waiting.
+
 Sends are plain non-blocking ``sendto``: a full socket buffer or a vanished peer never blocks the
 cycle; the datagram is dropped and counted, as a UDP server must.
 
@@ -21,6 +28,7 @@ from __future__ import annotations
 import errno
 import select
 import socket
+import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
@@ -30,6 +38,7 @@ Addr = tuple[str, int]
 Handler = Callable[[bytes, Addr], None]
 
 MAX_DATAGRAM = 8192
+DRAIN_BUDGET = 0.005  # seconds of reading per drain: see the module docstring
 
 
 @dataclass
@@ -59,6 +68,7 @@ class Poller:
         self._seq = 0
         self._refused: list[socket.socket] = []
         self._connected: set[int] = set()
+        self._resume: tuple[int, int] | None = None  # where a drain cut short stopped
 
     def open_socket(self, host: str, port: int, handler: Handler, group: int = 0,
                     peer: Addr | None = None) -> socket.socket:
@@ -133,13 +143,20 @@ class Poller:
     def drain(self) -> int:
         """Read every datagram waiting on any socket now; return how many were handled."""
         handled = 0
+        order = self._order
+        deadline = time.perf_counter() + DRAIN_BUDGET
         while True:
             events = self._ep.poll(0)
             if not events:
                 return handled
             if len(events) > 1:
-                order = self._order
                 events.sort(key=lambda e: order.get(e[0], (99, 0)))
+            if self._resume is not None:
+                after = self._resume
+                self._resume = None
+                i = next((k for k, (fd, _) in enumerate(events)
+                          if order.get(fd, (99, 0)) > after), 0)
+                events = events[i:] + events[:i]
             for fd, _ in events:
                 entry = self._handlers.get(fd)
                 if entry is None:
@@ -164,19 +181,21 @@ class Poller:
                     self.stats.received += 1
                     if not data:
                         self.stats.empty += 1
-                        continue
-                    if len(data) > MAX_DATAGRAM:
+                    elif len(data) > MAX_DATAGRAM:
                         self.stats.oversized += 1
-                        continue
-                    try:
-                        handler(data, addr)
-                    except Exception as exc:  # noqa: BLE001 - one bad datagram never stops the game
-                        self.stats.handler_errors += 1
-                        if self.on_error is not None:
-                            self.on_error(exc, data)
-                    handled += 1
-                    if fd not in self._handlers:
-                        break
+                    else:
+                        try:
+                            handler(data, addr)
+                        except Exception as exc:  # noqa: BLE001 - one bad datagram never stops the game
+                            self.stats.handler_errors += 1
+                            if self.on_error is not None:
+                                self.on_error(exc, data)
+                        handled += 1
+                        if fd not in self._handlers:
+                            break
+                    if time.perf_counter() >= deadline:
+                        self._resume = order.get(fd, (99, 0))
+                        return handled
 
     async def wait(self, timeout: float) -> None:
         """Sleep until some socket is readable or ``timeout`` seconds pass."""

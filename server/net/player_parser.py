@@ -13,6 +13,7 @@ flag saying whether the datagram was malformed.
 from __future__ import annotations
 
 import re
+from collections.abc import Iterator
 from functools import lru_cache
 from typing import NamedTuple
 
@@ -73,8 +74,10 @@ def _c_double(text: str) -> float:
         return float("inf")
 
 
-def _lex(text: str) -> list[_Tok]:
-    toks: list[_Tok] = []
+def _lex(text: str) -> Iterator[_Tok]:
+    """Tokens on demand, as bison asks flex for them: a parse that fails at the second
+    token never lexes the other 8,000 (a 4,000-deep nesting cost 36 ms, an inflated 20 KB one
+    more than half a second: the fuzz soak check saw the game stall on it)."""
     pos, n = 0, len(text)
     while pos < n:
         m = _WS.match(text, pos)
@@ -87,25 +90,24 @@ def _lex(text: str) -> list[_Tok]:
             if m and m.end() - pos > best_len:
                 best_len, best_kind, best_text = m.end() - pos, kind, m.group()
         if best_len == 0:
-            toks.append(_Tok("ERR", text[pos]))
-            return toks
+            yield _Tok("ERR", text[pos])
+            return
         pos += best_len
         if best_kind in ("INT",):
-            toks.append(_Tok("INT", _c_int(best_text)))
+            yield _Tok("INT", _c_int(best_text))
         elif best_kind in ("REAL", "EXP"):
-            toks.append(_Tok("NUM", _c_double(best_text)))
+            yield _Tok("NUM", _c_double(best_text))
         elif best_kind == "STR":
             if best_len > STR_MAX:
-                toks.append(_Tok("ERR", best_text))
-                return toks
-            toks.append(_Tok("KW" if best_text in _KEYWORDS else "STR", best_text))
+                yield _Tok("ERR", best_text)
+                return
+            yield _Tok("KW" if best_text in _KEYWORDS else "STR", best_text)
         elif best_kind == "QSTR":
-            toks.append(_Tok("QSTR", best_text))
+            yield _Tok("QSTR", best_text)
         elif best_kind == "UNQ_SAY":
-            toks.append(_Tok("UNQ_SAY", best_text[5:-1]))
+            yield _Tok("UNQ_SAY", best_text[5:-1])
         else:
-            toks.append(_Tok(best_kind, best_text))
-    return toks
+            yield _Tok(best_kind, best_text)
 
 
 class _Fail(Exception):
@@ -113,14 +115,20 @@ class _Fail(Exception):
 
 
 class _Reader:
-    def __init__(self, toks: list[_Tok]) -> None:
-        self.toks = toks
+    def __init__(self, toks: Iterator[_Tok]) -> None:
+        self.toks: list[_Tok] = []
+        self._more = toks
         self.i = 0
         self.out: list[Command] = []  # the commands read so far
 
     def peek(self, k: int = 0) -> _Tok | None:
         j = self.i + k
-        return self.toks[j] if j < len(self.toks) else None
+        while j >= len(self.toks):
+            t = next(self._more, None)
+            if t is None:
+                return None
+            self.toks.append(t)
+        return self.toks[j]
 
     def take(self) -> _Tok:
         t = self.peek()
@@ -293,15 +301,23 @@ def _command(rd: _Reader) -> Command | None:
     raise _Fail  # pragma: no cover - every command word is handled above
 
 
-@lru_cache(maxsize=4096)
 def parse_player_commands(text: str) -> tuple[tuple[Command, ...], bool]:
     """Parse a player datagram; return (commands read, malformed?).
 
     An empty datagram is malformed (bison needs at least one command), as in rcssserver.
-    Clients repeat the same few texts (``(dash 50)(done)``), so results are cached: the
-    result is immutable, and the cache is bounded, so a flood of distinct texts only costs
-    parsing time.
+    Clients repeat the same few texts (``(dash 50)(done)``), so results of short texts are
+    cached: the result is immutable, and the cache is bounded in entries and (texts of at most
+    ``_CACHED_LEN`` characters) in bytes, so a flood of distinct or inflated 64 KB texts only
+    costs parsing time, not memory.
     """
+    return _parse_cached(text) if len(text) <= _CACHED_LEN else _parse(text)
+
+
+_CACHED_LEN = 512
+
+
+@lru_cache(maxsize=4096)
+def _parse_cached(text: str) -> tuple[tuple[Command, ...], bool]:
     return _parse(text)
 
 

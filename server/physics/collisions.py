@@ -561,7 +561,7 @@ def inc_ball(world: World, params: PhysicsParams, rng: np.random.Generator) -> N
             vx, vy = vx * (max_s / r), vy * (max_s / r)
     maxrnd = float(sp.ball_rand) * math.sqrt(vx * vx + vy * vy)
     if maxrnd >= 1.0e-10:
-        r = float(rng.uniform(0.0, maxrnd))
+        r = maxrnd * float(rng.random())  # uniform(0, maxrnd), which raises for an infinite one
         a = float(rng.uniform(-math.pi, math.pi))
         vx, vy = vx + r * math.cos(a), vy + r * math.sin(a)
     wr = world.wind_rand

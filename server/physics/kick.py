@@ -61,7 +61,9 @@ def _noise(rng: np.random.Generator, max_rand: np.ndarray) -> np.ndarray:
     m = max_rand >= 1.0e-10
     if m.any():
         r = r.copy()
-        r[m] = rng.uniform(0.0, max_rand[m])
+        # drand(0, h) = h * u: numpy's uniform(0, h) draws and computes the same, but raises
+        # for an infinite h (a ball the trainer sent at 1e308), where rcssserver goes on
+        r[m] = max_rand[m] * rng.random(int(m.sum()))
     a = rng.uniform(-np.pi, np.pi, max_rand.shape)
     return np.stack([r * np.cos(a), r * np.sin(a)], axis=-1)
 

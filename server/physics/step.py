@@ -53,7 +53,15 @@ from server.physics.kick import _notify, goalie_catch, kick, tackle
 from server.physics.modes import MOVE_MODES, STOPPED_MOVING_MODES
 from server.physics.params_view import PhysicsParams, ensure_params
 from server.physics.stamina import apply_dash, update_stamina
-from server.physics.vecmath import DEG2RAD, RAD2DEG, bound, normalize_angle, normalize_rad
+from server.physics.vecmath import (
+    DEG2RAD,
+    RAD2DEG,
+    bound,
+    c_cos,
+    c_sin,
+    normalize_angle,
+    normalize_rad,
+)
 from server.physics.world import (
     DISCARD,
     FOUL_CHARGED,
@@ -213,11 +221,11 @@ def _apply_minor(world: World, commands: C.Commands, params: PhysicsParams,
             world.arm_dest[s] = 0.0
             world.arm_timer[s] = int(sp.point_to_duration)
         else:
-            ori = (world.body[s] + world.neck[s]) * DEG2RAD
+            ori = float(world.body[s] + world.neck[s]) * DEG2RAD
             d = float(commands.point_dist[s])
             a = float(commands.point_dir[s]) * DEG2RAD
-            rx, ry = d * math.cos(a), d * math.sin(a)
-            c, sn = math.cos(ori), math.sin(ori)
+            rx, ry = d * c_cos(a), d * c_sin(a)  # (pointto 10 inf) gives nan, as in C
+            c, sn = c_cos(ori), c_sin(ori)
             world.arm_dest[s] = (world.pos[s, 0] + rx * c - ry * sn, world.pos[s, 1] + rx * sn + ry * c)
             world.arm_timer[s] = 0
         world.arm_count[s] += 1

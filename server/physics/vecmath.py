@@ -16,6 +16,34 @@ DEG2RAD = np.pi / 180.0
 RAD2DEG = 180.0 / np.pi
 
 
+INT_INDEFINITE = -0x80000000  # x86's (int) of NaN, infinity or a double outside int's range
+
+
+def int_cast(v: float) -> int:
+    """C's ``(int)v`` as rcssserver's x86 build computes it: truncation, and ``INT_MIN`` where
+    Python's ``int`` would raise (a trainer may put the ball at nan or inf; the messages that
+    print its angles must still go out, as rcssserver's do)."""
+    if not math.isfinite(v):
+        return INT_INDEFINITE
+    n = math.trunc(v)
+    return n if -0x80000000 <= n < 0x80000000 else INT_INDEFINITE
+
+
+def c_cos(a: float) -> float:
+    """``std::cos``: nan for an infinite angle, where ``math.cos`` raises."""
+    return math.cos(a) if math.isfinite(a) else math.nan
+
+
+def c_sin(a: float) -> float:
+    """``std::sin``: nan for an infinite angle, where ``math.sin`` raises."""
+    return math.sin(a) if math.isfinite(a) else math.nan
+
+
+def rint_int(v: float) -> int:
+    """``(int)rint(v)``: round half to even, then :func:`int_cast`."""
+    return int_cast(float(round(v))) if math.isfinite(v) else INT_INDEFINITE
+
+
 def normalize_rad(a: np.ndarray) -> np.ndarray:
     """rcssserver's ``normalize_angle``: fmod beyond 2 pi, then one wrap into [-pi, pi]."""
     a = np.asarray(a, dtype=np.float64)

@@ -25,6 +25,7 @@ import math
 from typing import Any
 
 from protocol.sensor_formats import hear_format, player_names
+from server.physics.vecmath import int_cast, rint_int
 from server.sensors.see_kernel import deg_to_rad
 
 __all__ = ["AudioModel", "player_hear_text", "coach_hear_name"]
@@ -49,7 +50,7 @@ def hear_direction(world: Any, listener: int, sender: int, rounded: bool) -> int
     dy = float(world.pos[sender, 1] - world.pos[listener, 1])
     th = 0.0 if (dx == 0.0 and dy == 0.0) else math.atan2(dy, dx)
     deg = _normalize(th - deg_to_rad(float(world.body[listener]))) * RAD2DEG
-    return int(round(deg)) if rounded else int(deg)
+    return rint_int(deg) if rounded else int_cast(deg)
 
 
 def player_hear_text(time: int, version: float, direction: int, msg: str, sender_unum: int | None,

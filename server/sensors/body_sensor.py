@@ -29,6 +29,9 @@ from protocol.sensor_formats import (
 from server.sensors.see_kernel import deg_to_rad, heading, normalize_angle
 from server.sensors.see_numtext import write_g, write_int, write_uint
 
+# numba caches a compiled kernel per source file, with see_numtext's writers compiled into it:
+# a change there (write_g printing inf, no longer looping for ever) must touch this file too.
+
 # every value a sense_body can carry, in one fixed order; a version's template picks some
 _FULL = (
     "time", "quality", "width", "stamina", "effort", "capacity", "speed", "speed_dir",

@@ -14,6 +14,7 @@ from __future__ import annotations
 import math
 
 from protocol.numfmt import fmt
+from server.physics.vecmath import int_cast, rint_int
 from server.physics.world import (
     CARD_RED,
     CARD_YELLOW,
@@ -37,8 +38,8 @@ def player_name(world: World, slot: int, version: float) -> str:
 def _angle(deg: float, version: float) -> str:
     """VisualSenderCoachV1 truncates (Rad2IDeg); from v7 it rounds half to even (rint)."""
     if version >= 7:
-        return str(int(round(deg)))
-    return str(int(math.trunc(deg)))
+        return str(rint_int(deg))
+    return str(int_cast(deg))
 
 
 def _point_dir(world: World, slot: int, point_to_duration: int) -> str | None:
@@ -49,7 +50,7 @@ def _point_dir(world: World, slot: int, point_to_duration: int) -> str | None:
     # rcssserver: Rad2IDegRound(normalize(arm_dir_rel + neck + body)) == the absolute direction.
     d = math.degrees(math.atan2(dy, dx))
     d = (d + 180.0) % 360.0 - 180.0
-    return str(int(round(d)))
+    return str(rint_int(d))
 
 
 def _objects(world: World, version: float, look: bool, point_to_duration: int) -> list[str]:

@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from protocol.sensor_formats import fullstate_format
+from server.physics.vecmath import rint_int
 
 __all__ = ["fullstate_message"]
 
@@ -118,7 +119,7 @@ def fullstate_message(world: Any, slot: int, version: float, sp: Any = None,
     mag = math.sqrt(rel[0] ** 2 + rel[1] ** 2)
     head = 0.0 if rel == (0.0, 0.0) else math.atan2(rel[1], rel[0])
     parts.append(f" (arm (movable {movable}) (expires {expires}) (target {_G % mag} "
-                 f"{int(round(head * RAD2DEG))}) (count {int(w.arm_count[s])}))")
+                 f"{rint_int(head * RAD2DEG)}) (count {int(w.arm_count[s])}))")
     if s // 11 == 1:
         left, right = right, left
     parts.append(f" (score {left} {right})")

@@ -25,6 +25,9 @@ from numba import njit
 
 from server.sensors.see_numtext import D_MARK, G_MARK, write_g, write_int, write_uint
 
+# numba caches a compiled kernel per source file, with see_numtext's writers compiled into it:
+# a change there (write_g printing inf, no longer looping for ever) must touch this file too.
+
 EPS = 1.0e-10
 TWO_PI = 2.0 * math.pi
 RAD2DEG = 180.0 / math.pi

@@ -51,7 +51,7 @@ def _pow10(n: int) -> float:
     if n < 23:
         return POW10[n]
     r = POW10[22]
-    for _ in range(n - 22):
+    for _ in range(min(n, 400) - 22):  # inf long before 400; never loop 2**63 times
         r *= 10.0
     return r
 
@@ -92,7 +92,7 @@ def _digit(mi: int, i: int) -> int:
 
 @njit(cache=True)
 def write_g(v: float, buf, p: int) -> int:
-    """C's ``printf("%g", v)`` (precision 6) for a finite double, into ``buf`` at ``p``.
+    """C's ``printf("%g", v)`` (precision 6) into ``buf`` at ``p`` (nan and inf too).
 
     The 6 significant digits are obtained by one scaling and a rint, which equals printf's
     exact-binary rounding except for values within an ulp of a rounding midpoint; see values
@@ -102,6 +102,16 @@ def write_g(v: float, buf, p: int) -> int:
         buf[p] = 110
         buf[p + 1] = 97
         buf[p + 2] = 110
+        return p + 3
+    if v == math.inf or v == -math.inf:
+        # "inf" / "-inf" as printf prints them (a ball the trainer sent to inf); log10 of it
+        # used to make the exponent 2**63 and the scaling loop run for ever
+        if v < 0.0:
+            buf[p] = 45
+            p += 1
+        buf[p] = 105
+        buf[p + 1] = 110
+        buf[p + 2] = 102
         return p + 3
     if v == 0.0:
         if math.copysign(1.0, v) < 0.0:

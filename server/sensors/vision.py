@@ -46,6 +46,9 @@ from server.sensors.see_kernel import (
     VIS_VEL,
 )
 
+# numba caches a compiled kernel per source file, with see_numtext's writers compiled into it:
+# a change there (write_g printing inf, no longer looping for ever) must touch this file too.
+
 __all__ = [
     "Observers",
     "SeeParams",
