@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: install test bench lint demo clean conform capture chromium
+.PHONY: install test bench soak lint demo clean conform capture chromium
 
 install: $(STAMP)
 
@@ -43,6 +43,11 @@ chromium:
 
 bench: $(STAMP)
 	$(BIN)/python -m bench
+
+# Reliability checks with real server processes (not part of make test, which runs their short
+# versions): fuzz, a 6,000-cycle real-time match, kills, signals, monitors, spoofing. ~15 min.
+soak: $(STAMP)
+	$(BIN)/python -m bench.soak
 
 demo: $(STAMP)
 	$(BIN)/rolesoccer demo --out runs/demo
