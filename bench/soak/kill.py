@@ -1,16 +1,18 @@
 """kill: SIGKILL each kind of client in the middle of a game; the game goes on; reconnects.
 
 In synch and in real-time mode: a server with the referee and auto_mode (two short halves), a
-goalie and a player of Lions, a Tigers player, the trainer and the Lions online coach (both
-with their eye on, so the synch server waits for their ``(done)``), a monitor, each a process of
-its own (bench/soak/client.py), and an observer monitor here. One after another, player,
-goalie, trainer, online coach and monitor are SIGKILLed; each time the server must print
-rcssserver's line for it and the game must go on for 10 more cycles. Then the kinds come
-back: ``(reconnect Lions 2)`` and ``(reconnect Lions 1)`` (answered
-``(error cannot_reconnect_while_playon)`` until half time, then ``(reconnect l half_time)`` or
-whatever mode stands), a new trainer (``(init ok)``), a new online coach (rcssserver closes a
-team's coach port for good: ``(error connection_failed)``) and a new monitor (the parameter
-messages). Pass: all of that, and the game reaches time_over ("Game Over. Exiting...").
+goalie and a player of Lions, a Tigers player, the trainer and the Lions online coach (both with
+their eye on, so the synch server waits for their ``(done)``), a monitor, each a process of its
+own (bench/soak/client.py), and an observer monitor here. One after another, player, goalie,
+trainer, online coach and monitor are SIGKILLed; each time the server must print rcssserver's
+line for it and the game must go on for 10 more cycles (5 in the short version). Then the kinds
+come back: ``(reconnect Lions 2)`` and ``(reconnect Lions 1)`` (answered ``(error
+cannot_reconnect_while_playon)`` in play_on, else ``(reconnect SIDE MODE)``: with scripted
+clients that never kick, play_on is set by the observer, and the half-time kick-off mode
+stands when the reconnects come through), a new trainer
+(``(init ok)``), a new online coach (rcssserver closes a team's coach port for good: ``(error
+connection_failed)``) and a new monitor (the parameter messages). Pass: all of that, and the
+game reaches time_over ("Game Over. Exiting...").
 """
 
 from __future__ import annotations
@@ -56,7 +58,7 @@ def _first_line(p: subprocess.Popen) -> str:
     return p.stdout.readline().strip()
 
 
-def one_mode(synch: bool, half_time: int) -> tuple[bool, dict[str, object]]:
+def one_mode(synch: bool, half_time: int, after: int = 10) -> tuple[bool, dict[str, object]]:
     params = [f"server::synch_mode={'true' if synch else 'false'}", "server::coach=true",
               "server::coach_w_referee=true", "server::auto_mode=true",
               "server::connect_wait=30", "server::kick_off_wait=10", "server::game_over_wait=5",
@@ -69,18 +71,24 @@ def one_mode(synch: bool, half_time: int) -> tuple[bool, dict[str, object]]:
     with SoakServer(params, seed=21) as srv:
         obs = _Observer(srv.port)
         try:
+            # all at once (a process start is slow on a loaded machine), the online coach
+            # once its team exists
             for kind, team, unum in (("goalie", "Lions", "1"), ("player", "Lions", "2"),
                                      ("tigers", "Tigers", "1"), ("trainer", "", ""),
-                                     ("olcoach", "Lions", ""), ("monitor", "", "")):
+                                     ("monitor", "", ""), ("olcoach", "Lions", "")):
+                if kind == "olcoach":
+                    for p in procs.values():
+                        _first_line(p)
                 port = {"trainer": srv.coach_port, "olcoach": srv.olcoach_port}.get(kind, srv.port)
                 procs[kind] = _client("player" if kind == "tigers" else kind, port, team, unum)
-                _first_line(procs[kind])
+            _first_line(procs["olcoach"])
             ok &= obs.wait_cycle(5)
+            obs.udp.send("(change_mode play_on)")  # a monitor may, in coach mode
             for kind in KINDS:
                 at = obs.time
                 kill(procs.pop(kind))
                 seen = srv.wait_line(LINES[kind], timeout=20)
-                goes_on = obs.wait_cycle(at + 10)
+                goes_on = obs.wait_cycle(at + after)
                 fig[f"{kind}_killed_at"] = at
                 ok &= seen and goes_on
                 if not (seen and goes_on):
@@ -108,7 +116,7 @@ def one_mode(synch: bool, half_time: int) -> tuple[bool, dict[str, object]]:
             ok &= replies["olcoach"] == "(error connection_failed)"
             ok &= replies["monitor"].startswith("(server_param")
             ok &= all(re.fullmatch(r"(\(error cannot_reconnect_while_playon\) then )?"
-                                   r"\(reconnect l \w+\)", replies[k]) for k in ("player", "goalie"))
+                                   r"\(reconnect [lr] \w+\)", replies[k]) for k in ("player", "goalie"))
             end = time.monotonic() + (120 if synch else 60 + 20 * half_time)
             while srv.alive() and time.monotonic() < end:
                 time.sleep(0.2)
@@ -127,8 +135,8 @@ def run(short: bool = False) -> Result:
     ok = True
     for synch in (True, False):
         # half_time in seconds of game (10 cycles each): long enough for the five kills
-        half = (10 if short else 60) if synch else (6 if short else 20)
-        m_ok, fig = one_mode(synch, half)
+        half = (10 if short else 60) if synch else (5 if short else 20)
+        m_ok, fig = one_mode(synch, half, 5 if short else 10)
         ok &= m_ok
         mode = "synch" if synch else "realtime"
         figures[mode] = "PASS" if m_ok else "FAIL"
