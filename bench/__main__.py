@@ -20,6 +20,8 @@ SECTIONS = [
     ("RL env steps/s (1, 2, 4 envs in parallel) and overhead", "bench.env_bench"),
     ("full 6,000-cycle synch match", "bench.match_bench"),
     ("bytes per cycle to a v4 monitor, plain and zlib", "bench.monitor_compression_bench"),
+    ("server resident memory (idle, after a short match) and where it goes",
+     "bench.memory_bench"),
 ]
 
 
