@@ -106,3 +106,24 @@ def test_a_ball_at_inf_and_odd_versions_keep_the_server_running() -> None:
         finally:
             for s in socks:
                 s.close()
+
+
+def test_a_gaussian_see_of_a_nan_world_prints_as_c_does() -> None:
+    from server.cli import build_stadium
+    from server.physics.world import enable_player
+    from server.sensors import vision
+
+    st = build_stadium(["server::port=0", "server::coach_port=0", "server::olcoach_port=0"],
+                       use_conf=False)
+    try:
+        w = st.world
+        for s in (0, 1):
+            enable_player(w, s, st.sp, st.player_types, 0, False)
+            w.pos[s] = (s - 5.0, 3.0)
+        w.neck[0] = math.inf
+        w.ball_pos[:] = math.nan
+        text = vision.see_messages_world(w, [0], [19.0], st.sp, st.rng,
+                                         visible_angles=[120.0], gaussian=[True])[0]
+        assert text.startswith("(see 0 ") and "-2147483648" in text
+    finally:
+        st.close()

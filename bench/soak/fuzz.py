@@ -128,7 +128,9 @@ def _flood(srv: SoakServer, total: int, clients: list[Udp], rate: float | None) 
     watch.stop()
     cyc = cycle_figures([t for t in watch.times if wall0 <= t <= wall1])
     out = srv.output()
-    errors = out.count("error handling datagram") + out.count("error in cycle phase")
+    error_lines = [line[:160] for line in out.splitlines()
+                   if line.startswith(("error handling datagram", "error in cycle phase"))]
+    errors = len(error_lines)
     ok = (alive and accepts and cyc["lost"] == 0 and errors == 0 and rss1 - rss0 < RSS_LIMIT_KB
           and sent + failed >= total and failed == 0)
     return Result("fuzz", ok, {
@@ -136,7 +138,7 @@ def _flood(srv: SoakServer, total: int, clients: list[Udp], rate: float | None) 
         "datagrams_per_s": round(sent / secs),
         "server_cpu_share": round(cpu / secs, 2), "kernel_dropped": dropped,
         "server_read": sent - dropped, "alive": alive, "accepts_new_player": accepts if accepts else reply[:60],
-        "handler_errors": errors, "cycles": cyc["cycles"], "lost_cycles": cyc["lost"],
+        "handler_errors": errors if not errors else f"{errors} {error_lines}", "cycles": cyc["cycles"], "lost_cycles": cyc["lost"],
         "mean_cycle_ms": cyc.get("mean_gap_ms"), "max_late_ms": cyc["max_late_ms"], "rss_start_mb": round(rss0 / 1024, 1),
         "rss_end_mb": round(rss1 / 1024, 1), "rss_delta_mb": round((rss1 - rss0) / 1024, 1),
         "hwm_mb": round(hwm / 1024, 1)})

@@ -15,6 +15,7 @@ features) with C printf %g semantics. Python only decodes the finished messages.
 
 from __future__ import annotations
 
+import math
 import re
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -387,6 +388,16 @@ def _buffers(k: int) -> tuple[np.ndarray, ...]:
     return b
 
 
+class _CDouble(float):
+    """A nan or inf that ``%d`` prints as C's printf prints ``(int)`` of it on x86 (INT_MIN),
+    where Python's ``%d`` raises (a ball the trainer moved to nan, seen with gaussian_see)."""
+
+    def __int__(self) -> int:
+        return -0x80000000
+
+    __index__ = __int__
+
+
 def _run(time: int, obs: np.ndarray, version: np.ndarray, visible_angle: np.ndarray,
          high: np.ndarray, gaussian: np.ndarray, focus_dist: np.ndarray, focus_dir: np.ndarray,
          pos: np.ndarray, vel: np.ndarray, body: np.ndarray, neck: np.ndarray, active: np.ndarray,
@@ -423,7 +434,8 @@ def _run(time: int, obs: np.ndarray, version: np.ndarray, visible_angle: np.ndar
         if gaussian[r]:
             table = tables[cfg[r]]
             t = "".join(map(table.__getitem__, tids[r, :n_items[r]].tolist()))
-            out.append(f"(see {int(time)}" + (t % tuple(vals[r, :n_vals[r]].tolist())) + ")")
+            vs = tuple(v if math.isfinite(v) else _CDouble(v) for v in vals[r, :n_vals[r]].tolist())
+            out.append(f"(see {int(time)}" + (t % vs) + ")")
         else:
             out.append(out_buf[r, :lens[r]].tobytes().decode("latin-1"))
     return out
