@@ -4,7 +4,8 @@
 a port of their own; every later one gets rcssserver's ``(error no_more_monitor)`` from the
 player port (Stadium::parseMonitorInit). Then every socket closes: the server learns from the
 ICMP errors of its next shows that the M monitors are gone and takes them off, so a new monitor
-is accepted again. All the while a real-time player's sense_bodys measure the cycle.
+is accepted again. All the while a real-time player's sense_bodys measure the cycle (no lost
+cycle is a pass condition of the full run; the short one only counts them, see fuzz.py).
 """
 
 from __future__ import annotations
@@ -74,7 +75,7 @@ def run(short: bool = False, total: int | None = None, limit: int | None = None)
                 s.close()
     cyc = cycle_figures([t for t in watch.times if wall0 <= t <= wall1])
     ok = (accepted == limit and refused == total - limit and other == silent == 0 and gone
-          and left == accepted and back and alive and len(ports) == total and cyc["lost"] == 0)
+          and left == accepted and back and alive and len(ports) == total and (short or cyc["lost"] == 0))
     return Result("monitors", ok, {
         "connections": total, "distinct_ports": len(ports), "max_monitors": limit,
         "accepted": accepted, "no_more_monitor": refused, "other_reply": other,
