@@ -8,6 +8,7 @@ its own, so that stopping it (SIGTERM, then SIGKILL) also stops anything it star
 
 from __future__ import annotations
 
+import math
 import os
 import shutil
 import signal
@@ -231,8 +232,10 @@ class Stamps(threading.Thread):
 
 def cycle_figures(times: list[float], step: float = 0.1) -> dict[str, float | int]:
     """Gaps between consecutive cycle messages: how late the worst cycle was beyond ``step``,
-    how many exceeded 50 ms late, and the cycles the server skipped (a gap of about two steps
-    or more means the virtual clock jumped over a cycle: ``round(gap / step) - 1`` of them)."""
+    how many exceeded 50 ms late, and the cycles the server skipped. A late cycle is not a lost
+    one: the timer runs the step as soon as it can and the next one a step later. Only a gap of
+    two steps or more means the virtual clock jumped over a cycle (``floor(gap / step) - 1`` of
+    them: the wall time held room for more cycles than were run)."""
     gaps = [b - a for a, b in zip(times, times[1:], strict=False)]
     if not gaps:
         return {"cycles": len(times), "max_late_ms": 0.0, "late_gt_50ms": 0, "lost": 0}
@@ -244,5 +247,5 @@ def cycle_figures(times: list[float], step: float = 0.1) -> dict[str, float | in
         "p99_gap_ms": round(1000 * srt[min(len(srt) - 1, int(0.99 * len(srt)))], 1),
         "max_late_ms": round(1000 * max(late), 1),
         "late_gt_50ms": sum(1 for x in late if x > 0.05),
-        "lost": sum(max(0, round(g / step) - 1) for g in gaps),
+        "lost": sum(max(0, math.floor(g / step) - 1) for g in gaps),
     }
