@@ -55,10 +55,16 @@ def run(short: bool = False) -> Result:
                 c.send("(eye on)")
             limit = (400 if short else 7000) * 0.1 + 120
             deadline = time.monotonic() + limit
+            rss = hwm = 0
             while srv.alive() and time.monotonic() < deadline:
+                try:  # the last reading before the server exits by itself
+                    now = srv.memory_kb()
+                except OSError:
+                    break
+                if now[0]:  # an exited, unreaped server has no VmRSS
+                    rss, hwm = now
                 time.sleep(0.5)
             over = "Game Over. Exiting..." in srv.output()
-            rss, hwm = srv.memory_kb() if srv.alive() else (0, 0)
             for w in mons:
                 w.stop()
         finally:
@@ -67,7 +73,7 @@ def run(short: bool = False) -> Result:
             for s in socks:
                 s.close()
     figs: dict[str, object] = {"players_joined": joined, "olcoaches": coach_ok,
-                               "time_over": over, "server_rss_mb_at_end": round(rss / 1024, 1),
+                               "time_over": over, "server_rss_mb_last": round(rss / 1024, 1),
                                "server_hwm_mb": round(hwm / 1024, 1)}
     worst: dict[str, float | int] = {}
     complete = True

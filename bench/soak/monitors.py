@@ -41,13 +41,16 @@ def run(short: bool = False, total: int | None = None, limit: int | None = None)
                     m.sock.setblocking(False)
                     m.sock.sendto(b"(dispinit version 4)\0", ("127.0.0.1", srv.port))
                     ports.add(m.sock.getsockname()[1])
-                waiting = {m.sock: m for m in batch}
+                waiting = {m.sock.fileno(): m.sock for m in batch}
+                poll = select.poll()  # select() stops at descriptor 1024
+                for fd in waiting:
+                    poll.register(fd, select.POLLIN)
                 deadline = time.monotonic() + 10
                 while waiting and time.monotonic() < deadline:
-                    ready, _, _ = select.select(list(waiting), [], [], 0.5)
-                    for s in ready:
+                    for fd, _ in poll.poll(500):
+                        s = waiting.pop(fd)
+                        poll.unregister(fd)
                         data, addr = s.recvfrom(65536)
-                        del waiting[s]
                         if data.startswith(b"(server_param ") and addr[1] != srv.port:
                             accepted += 1
                         elif data == b"(error no_more_monitor)\0" and addr[1] == srv.port:
