@@ -1,7 +1,8 @@
 """One well-behaved client in a process of its own, for the kill check to SIGKILL.
 
-``python -m bench.soak.client KIND PORT [TEAM [UNUM]]`` with KIND one of player, goalie,
-trainer, olcoach, monitor or reconnect. It prints the server's first reply (for reconnect: every
+``python -m bench.soak.client KIND PORT [TEAM [UNUM [PACE]]]`` with KIND one of player,
+goalie, trainer, olcoach, monitor or reconnect; PACE seconds are waited before each ``(done)``
+(a synch-mode game then runs at that pace instead of as fast as the clients answer). It prints the server's first reply (for reconnect: every
 distinct reply, retrying every 0.3 s until ``(reconnect ...)`` comes), then plays: it answers
 every ``(think)`` with a command and ``(done)`` and every real-time sense_body with a command,
 until it is killed or the server is silent for 10 s.
@@ -22,6 +23,7 @@ def main(argv: list[str]) -> int:
     kind, port = argv[0], int(argv[1])
     team = argv[2] if len(argv) > 2 else "Lions"
     unum = argv[3] if len(argv) > 3 else "1"
+    pace = float(argv[4]) if len(argv) > 4 else 0.0
     s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
     s.bind(("127.0.0.1", 0))
     s.settimeout(10)
@@ -50,6 +52,8 @@ def main(argv: list[str]) -> int:
             return 0
         n += 1
         if data.startswith(b"(think)"):
+            if pace:
+                time.sleep(pace)
             s.sendto(b"(turn 20)(done)\0" if kind in ("player", "goalie", "reconnect")
                      else b"(done)\0", addr)
         elif data.startswith(b"(sense_body ") and kind in ("player", "goalie", "reconnect"):

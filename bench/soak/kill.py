@@ -28,6 +28,7 @@ LINES = {"player": "A player disconnected : (Lions 2)", "goalie": "A player disc
          "trainer": "An offline coach disconnected", "olcoach": "An online coach disconnected",
          "monitor": "A monitor disconnected"}
 KINDS = ["player", "goalie", "trainer", "olcoach", "monitor"]
+PACE = 0.02
 
 
 class _Observer:
@@ -37,20 +38,24 @@ class _Observer:
         self.time = 0
 
     def wait_cycle(self, cycle: int, timeout: float = 60.0) -> bool:
+        """Read shows (all that are queued: the latest counts) until one is at ``cycle``."""
         deadline = time.monotonic() + timeout
         while time.monotonic() < deadline:
             data = self.udp.recv(1.0)
-            m = _SHOW.match(data or b"")
-            if m:
-                self.time = int(m.group(1))
-                if self.time >= cycle:
-                    return True
+            while data is not None:
+                m = _SHOW.match(data)
+                if m:
+                    self.time = max(self.time, int(m.group(1)))
+                data = self.udp.recv(0.0) if self.time < cycle else None
+            if self.time >= cycle:
+                return True
         return False
 
 
-def _client(kind: str, port: int, team: str = "Lions", unum: str = "1") -> subprocess.Popen:
-    return spawn(["-m", "bench.soak.client", kind, str(port), team, unum],
-                 stdout=subprocess.PIPE, text=True)
+def _client(kind: str, port: int, team: str = "Lions", unum: str = "1",
+            pace: float = 0.0) -> subprocess.Popen:
+    return spawn(["-m", "bench.soak.client", kind, str(port), team or "-", unum or "0",
+                  str(pace)], stdout=subprocess.PIPE, text=True)
 
 
 def _first_line(p: subprocess.Popen) -> str:
@@ -80,7 +85,11 @@ def one_mode(synch: bool, half_time: int, after: int = 10) -> tuple[bool, dict[s
                     for p in procs.values():
                         _first_line(p)
                 port = {"trainer": srv.coach_port, "olcoach": srv.olcoach_port}.get(kind, srv.port)
-                procs[kind] = _client("player" if kind == "tigers" else kind, port, team, unum)
+                # the Tigers player paces a synch game at 50 cycles/s: the kills must come
+                # during play, not after a game that ran as fast as the clients answer
+                pace = PACE if synch and kind == "tigers" else 0.0
+                procs[kind] = _client("player" if kind == "tigers" else kind, port, team, unum,
+                                      pace)
             _first_line(procs["olcoach"])
             ok &= obs.wait_cycle(5)
             obs.udp.send("(change_mode play_on)")  # a monitor may, in coach mode
@@ -100,6 +109,8 @@ def one_mode(synch: bool, half_time: int, after: int = 10) -> tuple[bool, dict[s
                 u = Udp()
                 try:
                     replies[kind] = u.hello(text, port).split(b"\0")[0][:30].decode()
+                except TimeoutError:
+                    replies[kind] = "(no reply)"
                 finally:
                     u.close()
             for kind, unum in (("player", "2"), ("goalie", "1")):
