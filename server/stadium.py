@@ -89,8 +89,9 @@ _WIDTH_CODE = {"narrow": VIEW_NARROW, "normal": VIEW_NORMAL, "wide": VIEW_WIDE}
 
 
 def _int_version(v: float) -> int:
-    """``(int)version`` as rcssserver takes it; NaN or infinity matches no serializer."""
-    return int(v) if math.isfinite(v) and abs(v) < 1e9 else -1
+    """``(int)version`` as rcssserver takes it on x86: NaN, infinity and out-of-range values
+    give INT_MIN, which matches no serializer (not even JSON's -1)."""
+    return int(v) if math.isfinite(v) and abs(v) < 2**31 else -(2**31)
 
 
 def _decode(data: bytes) -> tuple[str, bool]:
@@ -397,7 +398,8 @@ class Stadium:
         self.logger.recv_trainer(self._trainer_init_text)
 
     def _init_monitor(self, version: float, addr: Addr) -> None:
-        if not (1 <= int(version) <= 5 or int(version) == -1):  # -1: JSON (and -1.x: C's cast)
+        v = _int_version(version)  # C's (int): -1.x is -1, inf and nan give INT_MIN
+        if not (1 <= v <= 5 or v == -1):  # -1: JSON
             self.send_raw(self.player_sock, "(error illegal_client_version)", addr)
             return
         if self.sp.max_monitors > 0 and len(self.monitors) >= self.sp.max_monitors:
