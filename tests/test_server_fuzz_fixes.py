@@ -14,7 +14,8 @@ import time
 import numpy as np
 
 from server.logs.monitor import _i16, _i32
-from server.net.netio import DRAIN_BUDGET, Poller
+from server.net import netio
+from server.net.netio import Poller
 from server.net.player_parser import parse_player_commands
 from server.physics.vecmath import INT_INDEFINITE, int_cast, rint_int
 from server.sensors.see_numtext import write_g
@@ -40,13 +41,13 @@ def test_a_deep_nesting_is_refused_at_its_second_token() -> None:
     assert time.perf_counter() - t0 < 0.5  # it took over half a second when lexed whole
 
 
-def test_a_drain_stops_after_its_budget_and_goes_on_with_the_next_socket() -> None:
+def test_a_drain_stops_after_its_budget_and_goes_on_with_the_next_socket(monkeypatch) -> None:
     seen: list[str] = []
+    monkeypatch.setattr(netio, "DRAIN_BUDGET", 10)
 
     def slow(name: str):
         def handle(data: bytes, addr) -> None:
             seen.append(name)
-            time.sleep(DRAIN_BUDGET / 4)
         return handle
 
     poller = Poller()
@@ -59,7 +60,7 @@ def test_a_drain_stops_after_its_budget_and_goes_on_with_the_next_socket() -> No
             tx.sendto(b"x", b.getsockname())
         time.sleep(0.05)
         first = poller.drain()
-        assert 1 <= first < 80  # cut short by the budget
+        assert first == 10  # cut short by the budget
         poller.drain()
         assert "b" in seen  # the flood on a's socket does not starve b
         while poller.drain():

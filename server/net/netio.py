@@ -6,12 +6,15 @@ calls :meth:`Poller.drain`, which reads every ready socket without blocking. Wai
 one ``trio.lowlevel.wait_readable`` on an epoll descriptor that covers all client sockets, so a
 cycle costs one wake-up however many clients there are, not one task per socket.
 
-A drain reads for at most ``DRAIN_BUDGET`` seconds. A client that floods faster than the server
+A drain reads at most ``DRAIN_BUDGET`` datagrams. A client that floods faster than the server
 can parse would otherwise keep the drain going for ever, and the timer, which calls it every
 ``recv_step``, would run no cycle at all (the fuzz soak check found a flood stopping the game).
 What is not read waits in the kernel (or is dropped there when the buffer is full, as UDP
 does), and the next drain starts with the socket after the one it stopped at, so a flood on one
 socket cannot starve the others. Below the budget, reading is as before: every datagram waiting.
+The budget is a count, not a time: which datagrams a cycle takes in must not depend on how fast
+the machine is (a 5 ms budget on a loaded machine took a coach's init before the init of its
+team's first player that had arrived earlier, and the coach was refused).
 
 Sends are plain non-blocking ``sendto``: a full socket buffer or a vanished peer never blocks the
 cycle; the datagram is dropped and counted, as a UDP server must.
@@ -28,7 +31,6 @@ from __future__ import annotations
 import errno
 import select
 import socket
-import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
@@ -38,7 +40,7 @@ Addr = tuple[str, int]
 Handler = Callable[[bytes, Addr], None]
 
 MAX_DATAGRAM = 8192
-DRAIN_BUDGET = 0.005  # seconds of reading per drain: see the module docstring
+DRAIN_BUDGET = 500  # datagrams read per drain: see the module docstring
 
 
 @dataclass
@@ -144,7 +146,7 @@ class Poller:
         """Read every datagram waiting on any socket now; return how many were handled."""
         handled = 0
         order = self._order
-        deadline = time.perf_counter() + DRAIN_BUDGET
+        budget = DRAIN_BUDGET
         while True:
             events = self._ep.poll(0)
             if not events:
@@ -193,7 +195,8 @@ class Poller:
                         handled += 1
                         if fd not in self._handlers:
                             break
-                    if time.perf_counter() >= deadline:
+                    budget -= 1
+                    if budget <= 0:
                         self._resume = order.get(fd, (99, 0))
                         return handled
 
