@@ -14,10 +14,13 @@ from __future__ import annotations
 
 import pytest
 
-from bench.soak import fuzz, kill, match, monitors, signals, spoof
+from bench.soak import fuzz, match, monitors, signals, spoof
 
 
-@pytest.mark.parametrize("check", [fuzz, spoof, monitors, signals, kill, match],
+# kill is left to ``make soak``: on a loaded two-core machine its short version fails in some
+# runs (no disconnect line, no reply to the reconnects) and the cause is not found yet (see
+# docs/reliability.md, "open"); tests/test_server_vanished.py covers a killed client in make test.
+@pytest.mark.parametrize("check", [fuzz, spoof, monitors, signals, match],
                          ids=lambda m: m.__name__.rsplit(".", 1)[-1])
 def test_soak_check_short(check) -> None:
     result = check.run(short=True)

@@ -121,7 +121,10 @@ class Poller:
             self.stats.sent += 1
         except OSError as exc:
             self.stats.send_failed += 1
-            if exc.errno == errno.ECONNREFUSED:
+            # Linux reports an ICMP error on an *unconnected* socket too (udp(7)): an init port
+            # that answered a client since killed must not be taken for a vanished client, or
+            # it is read no more and nobody can connect (seen in the soak's real-time kill).
+            if exc.errno == errno.ECONNREFUSED and sock.fileno() in self._connected:
                 self._refuse(sock)
 
     def _refuse(self, sock: socket.socket) -> None:
