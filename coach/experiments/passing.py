@@ -66,6 +66,18 @@ def _usage_error_class() -> type[Exception]:
         return UsageError
 
 
+def udp_port_taken(port: int, host: str = "127.0.0.1") -> bool:
+    """Whether some process holds UDP ``port`` (a bind without SO_REUSEADDR fails)."""
+    s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    try:
+        s.bind((host, port))
+    except OSError:
+        return True
+    finally:
+        s.close()
+    return False
+
+
 def free_udp_ports(n: int) -> list[int]:
     """``n`` distinct UDP ports the OS says are free now (bound to port 0, then released)."""
     socks, ports = [], []
@@ -273,6 +285,23 @@ class Run:
                 raise RuntimeError("the clients did not connect within 60 s")
             time.sleep(0.02)
 
+    def _wait_server_bound(self, timeout: float = 180.0) -> None:
+        """Until the server holds its three ports: the clients give up after 20 s of unanswered
+        inits, and on a loaded machine a server loading its kernels can take longer than that
+        (a study lost two seeds at a segment's restart so)."""
+        server = dict(self.procs)["server"]
+        deadline = time.monotonic() + timeout
+        ports = [self.port, self.coach_port, self.olcoach_port]
+        while not all(udp_port_taken(p) for p in ports):
+            if self.stop_signals is not None:
+                self.stop_signals.check()
+            if server.poll() is not None:
+                raise RuntimeError(f"the server exited with status {server.returncode} at start "
+                                   f"(see {self.logs / 'server.log'})")
+            if time.monotonic() > deadline:
+                raise RuntimeError(f"the server did not bind its ports within {timeout:.0f} s")
+            time.sleep(0.02)
+
     def start(self) -> None:
         a = self.args
         if a.server_cmd:
@@ -293,6 +322,7 @@ class Run:
                                *SERVER_ARGS, *seed_args, *shlex.split(a.server_args),
                                *(["server::synch_mode=false"] if a.real_time else [])],
                     env=env)
+        self._wait_server_bound()
         for unum in (1, 2):
             extra = ["--design", a.design, "--seed", str(a.seed * 1000 + unum),
                      "--out", str(self.out), "--version", str(a.version),
