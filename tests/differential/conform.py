@@ -56,7 +56,8 @@ def check(name: str, command: list[str] | None = None) -> Result:
             res.mismatched = 1
             res.mismatches = [f"run failed: {e}"]
             return res
-        break
+        if last or schedule_signature(ours) == want:  # a scenario shorter than the signature
+            break
     return compare(ref["runs"], ours, period=sc.get("period"), chance_sees=sc.get("chance_sees"))
 
 
