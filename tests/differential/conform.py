@@ -31,6 +31,7 @@ SEED = 1
 # Each run lands on one of three phases: on a quiet machine the first almost always, on a loaded
 # one any (seen: 2 runs in 8 on the reference's). A run on another phase stops after its first
 # phases, so many attempts are cheap; (2/3)**40 leaves one failure in 10**7.
+# The signature spans 40 phases: two lcm phases can agree for 12 and part later.
 ATTEMPTS = 40
 
 

@@ -66,7 +66,7 @@ class OtherSchedule(Exception):  # noqa: N818 (not an error: a run to play again
     """
 
 
-SIGNATURE_PHASES = 12
+SIGNATURE_PHASES = 40  # two lcm phases can agree for 12 phases and part later (commands_v12)
 
 
 def free_udp_ports(n: int) -> list[int]:
@@ -357,9 +357,11 @@ def play(scenario: dict[str, Any], command: Sequence[str], seed: int | None = No
                 raise ScenarioError(f"server exited in phase {phase}")
             think_phase(list(clients.values()))
             collect(phase)
-            if (signature is not None and phase == SIGNATURE_PHASES - 1
-                    and schedule_signature(record) != signature):
-                raise OtherSchedule
+            if signature is not None and phase < SIGNATURE_PHASES:
+                # the phases so far against the reference's: stop at the first that parts
+                want = [e for e in signature if e[1] <= phase]
+                if schedule_signature(record, phase + 1) != want:
+                    raise OtherSchedule
             if phase:
                 connect(phase)
             for name, text in script.get(phase, []):
