@@ -48,7 +48,13 @@ SWAP = {"<": ">", "<=": ">=", "==": "==", "!=": "!=", ">=": "<=", ">": "<"}
 
 def c_atoi(text: str) -> int:
     """C's atoi on glibc: strtol saturates at the long range, then the cast keeps 32 bits."""
-    v = max(min(int(text), 2**63 - 1), -(2**63))
+    neg = text.startswith("-")
+    digits = text.lstrip("+-").lstrip("0")
+    if len(digits) > 19:  # saturated anyway; Python's int() raises past 4,300 digits
+        v = -(2**63) if neg else 2**63 - 1
+    else:
+        v = int(text) if digits else 0
+        v = max(min(v, 2**63 - 1), -(2**63))
     return (v + 2**31) % 2**32 - 2**31
 
 

@@ -108,3 +108,13 @@ def test_deep_nesting_never_raises() -> None:
     """Nesting deeper than Python's recursion limit is refused (rcssserver's bison stack holds
     10000 states: such a message is not compared)."""
     assert parse("(say (info (1 " + "(not " * 3000 + "(true)" + ")" * 3000 + ' "d")))') is None
+
+
+def test_a_5000_digit_number_is_read_as_atoi_reads_it() -> None:
+    # found by make soak's fuzz: int() raises past 4,300 digits; strtol saturates instead
+    huge = "9" * 5000
+    msg = parse(f"(say (advice (6000 (true) (do our {{{huge}}} (home (pt 1 2))))))", 128)
+    assert msg is not None and "{4294967295}" in msg.text
+    for text in (f"(say (info ({huge} (true) (do our {{1}} (pos (pt 1 2))))))",
+                 f"(say (meta (ver {huge})))", f"(say (delete (-{huge})))"):
+        parse(text, 128)  # answered, never raised

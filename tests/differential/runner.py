@@ -23,7 +23,6 @@ replaced by ``PORT``/``COACH_PORT``/``OLCOACH_PORT`` and absolute paths by ``PAT
 from __future__ import annotations
 
 import os
-import random
 import re
 import select
 import shutil
@@ -318,12 +317,6 @@ def play(scenario: dict[str, Any], command: Sequence[str], seed: int | None = No
             lock = next((s for s in specs if s["kind"] == "trainer"), None) if phase == 0 \
                 else None
             if lock is not None:
-                # Where the lock lands in the server's 3-cycle lcm clock depends on when the
-                # trainer comes. On a loaded machine that moment can favour one wrong phase run
-                # after run (see_timing_v12 missed the reference's in 40 runs): a random wait of
-                # up to one lcm period before kick-off (3 cycles of about 50 ms) makes every
-                # phase equally likely, so conform's replays find the reference's.
-                time.sleep(random.uniform(0.0, 0.2))
                 t = clients[lock["name"]] = Client(lock, server)
                 t.send(lock["init"], to_init_port=True)
                 _wait([t], lambda: bool(t.inbox), "the trainer's init reply")
