@@ -3,6 +3,7 @@ capture: conform says so rather than comparing against the wrong script)."""
 
 from __future__ import annotations
 
+import gzip
 import hashlib
 import json
 from pathlib import Path
@@ -15,16 +16,29 @@ def fingerprint(scenario: dict[str, Any]) -> str:
     return hashlib.sha256(json.dumps(scenario, sort_keys=True).encode()).hexdigest()[:16]
 
 
+BIG = 1 << 20  # references larger than this are stored gzipped (a repository keeps no 2 MB files)
+
+
 def path_of(name: str) -> Path:
-    return REF_DIR / f"{name}.json"
+    """The reference's file: ``NAME.json``, or ``NAME.json.gz`` for a large one."""
+    plain = REF_DIR / f"{name}.json"
+    packed = REF_DIR / f"{name}.json.gz"
+    return packed if packed.exists() and not plain.exists() else plain
 
 
 def load(name: str) -> dict[str, Any]:
-    return json.loads(path_of(name).read_text())
+    path = path_of(name)
+    raw = path.read_bytes()
+    return json.loads(gzip.decompress(raw) if path.suffix == ".gz" else raw)
 
 
 def save(name: str, data: dict[str, Any]) -> None:
     REF_DIR.mkdir(parents=True, exist_ok=True)
-    tmp = path_of(name).with_suffix(".tmp")
-    tmp.write_text(json.dumps(data, indent=1, sort_keys=True) + "\n")
-    tmp.replace(path_of(name))
+    text = (json.dumps(data, indent=1, sort_keys=True) + "\n").encode()
+    final = REF_DIR / (f"{name}.json.gz" if len(text) > BIG else f"{name}.json")
+    tmp = final.with_name(final.name + ".tmp")
+    tmp.write_bytes(gzip.compress(text, mtime=0) if final.suffix == ".gz" else text)
+    for old in (REF_DIR / f"{name}.json", REF_DIR / f"{name}.json.gz"):
+        if old != final:
+            old.unlink(missing_ok=True)
+    tmp.replace(final)
