@@ -59,7 +59,11 @@ class Connection:
         self.host = host
         self.port = port
         self.peer: tuple[str, int] | None = None
-        self.sock = trio.socket.socket(_stdsocket.AF_INET, _stdsocket.SOCK_DGRAM)
+        # One non-blocking OS socket seen two ways: trio's wrapper for the init handshake, and
+        # the socket itself for the per-cycle traffic (see :meth:`recv`).
+        self._raw = _stdsocket.socket(_stdsocket.AF_INET, _stdsocket.SOCK_DGRAM)
+        self._raw.setblocking(False)
+        self.sock = trio.socket.from_stdlib_socket(self._raw)
         self.sent = 0
         self.received = 0
         # ROLESOCCER_CLIENT_TRACE=DIR writes every datagram this client receives and sends to
@@ -93,31 +97,49 @@ class Connection:
         )
 
     async def send(self, text: str) -> None:
+        """Send one datagram to the peer, straight from the OS socket (see :meth:`recv`)."""
         if self.peer is None:
             raise ClientError("send before init")
         self.sent += 1
         if self.trace is not None:
             self.trace.write(">> " + text + "\n")
-        await self.sock.sendto(text.encode() + b"\x00", self.peer)
+        data = text.encode() + b"\x00"
+        while True:
+            try:
+                self._raw.sendto(data, self.peer)
+                return
+            except BlockingIOError:  # the send buffer is full: wait until it drains
+                await trio.lowlevel.wait_writable(self._raw)
 
     async def recv(self, timeout: float) -> str:
-        """Next datagram as text; :class:`ClientError` if the server is silent ``timeout`` s."""
-        with trio.move_on_after(timeout):
-            while True:
-                try:
-                    data, _src = await self.sock.recvfrom(MAX_DATAGRAM + 64)
-                except ConnectionRefusedError:
-                    raise ClientError(
-                        f"the soccer server at {self.host}:{self.port} went away"
-                    ) from None
-                self.received += 1
-                text = data.decode("latin-1").rstrip("\x00")
-                if self.trace is not None:
-                    self.trace.write(text + "\n")
-                return text
-        raise ClientError(
-            f"the soccer server at {self.host}:{self.port} sent nothing for {timeout:.1f} s"
-        )
+        """Next datagram as text; :class:`ClientError` if the server is silent ``timeout`` s.
+
+        Why not ``trio.socket``'s ``recvfrom`` under a ``move_on_after``: that costs a cancel
+        scope, an address tuple and a trip through trio's scheduler (an ``epoll_wait``) for
+        every datagram, and a synch-mode cycle brings three (sense_body, see, think) that are
+        mostly queued already. Reading the socket first and waiting (under the timeout) only
+        when it is empty cut the clients' CPU per cycle; the bytes read are the same.
+        """
+        raw = self._raw
+        while True:
+            try:
+                data = raw.recv(MAX_DATAGRAM + 64)
+            except BlockingIOError:
+                with trio.move_on_after(timeout):
+                    await trio.lowlevel.wait_readable(raw)
+                    continue
+                raise ClientError(
+                    f"the soccer server at {self.host}:{self.port} sent nothing for {timeout:.1f} s"
+                ) from None
+            except ConnectionRefusedError:
+                raise ClientError(
+                    f"the soccer server at {self.host}:{self.port} went away"
+                ) from None
+            self.received += 1
+            text = data.decode("latin-1").rstrip("\x00")
+            if self.trace is not None:
+                self.trace.write(text + "\n")
+            return text
 
     def close(self) -> None:
         self.sock.close()
