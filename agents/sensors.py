@@ -10,9 +10,10 @@ survive whatever a real server sends.
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 
-from protocol.sexp import Quoted, SexpError, parse_many
+from protocol.sexp import Quoted, SexpError, atom, parse, parse_many
 
 __all__ = [
     "SeenObject",
@@ -137,11 +138,15 @@ def _see(expr: list) -> See:
 
 
 def _sense_body(expr: list) -> SenseBody:
-    sb = SenseBody(int(expr[1]))
-    for sub in expr[2:]:
-        if not isinstance(sub, list) or not sub or not isinstance(sub[0], str):
-            continue
-        head, args = sub[0], sub[1:]
+    subs = [(sub[0], sub[1:]) for sub in expr[2:]
+            if isinstance(sub, list) and sub and isinstance(sub[0], str)]
+    return _sense_body_fields(int(expr[1]), subs)
+
+
+def _sense_body_fields(time: int, subs: list[tuple[str, list]]) -> SenseBody:
+    """A ``SenseBody`` from its ``(head args...)`` sub-expressions, in message order."""
+    sb = SenseBody(time)
+    for head, args in subs:
         sb.raw[head] = args
         try:
             if head == "view_mode" and len(args) >= 2:
@@ -210,8 +215,14 @@ def parse_datagram(text: str) -> list[tuple[str, object]]:
     returned as its raw list (``think``, ``error``, ``ok``, ``server_param``...). Malformed text
     yields ``[("malformed", text)]`` instead of raising: a bad datagram must not kill a client.
     """
+    stripped = text.rstrip("\x00")
+    fast = _FAST.get(stripped[:5])
+    if fast is not None:
+        rec = fast(stripped)
+        if rec is not None:
+            return [rec]
     try:
-        exprs = parse_many(text.rstrip("\x00"))
+        exprs = parse_many(stripped)
     except SexpError:
         return [("malformed", text)]
     out: list[tuple[str, object]] = []
@@ -229,3 +240,146 @@ def parse_datagram(text: str) -> list[tuple[str, object]]:
         except (IndexError, TypeError, ValueError):
             out.append(("malformed", expr))
     return out
+
+
+# ---------------------------------------------------------------- fast readers
+# A synch-mode client reads a see, a sense_body or a see_global every cycle, and building the
+# generic tree of a 45-object see cost more than everything the player then does with it. But
+# the objects and fields of these messages repeat from cycle to cycle (a flag at the same
+# reading, ``(kick 0)``, the arm block). So a message in the shape rcssserver writes (the head,
+# the time, then groups nested at most two deep, each after one space) is cut into its groups
+# by a regular expression, and each group is read once by the generic parser and the generic
+# reader above, then remembered by its text. A group's tree does not depend on what is around
+# it (the tokeniser only cuts at parens, quotes and whitespace), so every record equals the one
+# the generic path builds; every record and list handed out is a fresh object. Any other shape
+# (other spacing, stray atoms, several messages in one datagram) falls back to the generic path.
+# Repetitions are possessive (``*+``): a message that does not fit fails in linear time.
+
+_GROUP = r'\((?:[^()"]++|"[^"]*+"|\((?:[^()"]++|"[^"]*+")*+\))*+\)'
+_GROUP_RE = re.compile(_GROUP)
+_GROUPS = r'(\d++)((?: ' + _GROUP + r')*+)\)'
+_SEE_GLOBAL_RE = re.compile(r'\(see_global ' + _GROUPS)
+_SENSE_BODY_RE = re.compile(r'\(sense_body ' + _GROUPS)
+_CACHE_MAX = 16384
+_GLOBAL: dict[str, tuple | None] = {}
+_SUBS: dict[str, tuple | None] = {}
+
+
+def _remember(cache: dict, key: str, value: object) -> None:
+    if len(cache) >= _CACHE_MAX:  # bounded: hostile or endless variety cannot grow it
+        cache.clear()
+    cache[key] = value
+
+
+_NOT_ATOM = r' \t\n\r\x0b\x0c()"'
+_ATOM = r'[^' + _NOT_ATOM + r']++'
+_NAME = r'(?:[^()"]++|"[^"]*+")*+'
+_VALUES = r'(?: ' + _ATOM + r')*+'
+#: a see object ``((name...) value...)``: name tokens may be quoted (team names), values atoms
+_OBJ_RE = re.compile(r'\(\((' + _NAME + r')\)(' + _VALUES + r')\)')
+_SEE_RE = re.compile(r'\(see (\d++)((?: \(\(' + _NAME + r'\)' + _VALUES + r'\))*+)\)')
+_NAME_TOKEN_RE = re.compile(r'"[^"]*"|' + _ATOM)
+_NAMES: dict[str, tuple] = {}
+#: value token -> ``_num(atom(token))``: its float, or None (not a number)
+_NUMS: dict[str, float | None] = {}
+_MISS = object()
+
+
+def _fast_see(text: str) -> tuple[str, object] | None:
+    """A see object misses the group cache most of the time (a moving player reads new
+    distances every cycle), so objects are cut further: the name (a flag, mostly) and each
+    value token are remembered by their text, and the values are then what ``_seen`` does."""
+    m = _SEE_RE.fullmatch(text)
+    if m is None:
+        return None
+    names, nums, miss = _NAMES, _NUMS, _MISS
+    objs: list[SeenObject] = []
+    append = objs.append
+    for name_text, vals_text in _OBJ_RE.findall(m.group(2)):
+        name = names.get(name_text)
+        if name is None:
+            name = tuple(str(v) if isinstance(v, Quoted) else v
+                         for v in map(atom, _NAME_TOKEN_RE.findall(name_text)))
+            _remember(names, name_text, name)
+        if not name or not vals_text:
+            continue
+        vals = [nums.get(t, miss) for t in vals_text[1:].split(" ")]
+        if miss in vals:
+            for i, t in enumerate(vals_text[1:].split(" ")):
+                if vals[i] is miss:
+                    vals[i] = _num(atom(t))
+                    _remember(nums, t, vals[i])
+        if None in vals:
+            continue
+        n = len(vals)
+        if n == 1:
+            append(SeenObject(name, None, vals[0]))  # type: ignore[arg-type]
+        elif n < 4:
+            append(SeenObject(name, vals[0], vals[1]))  # type: ignore[arg-type]
+        elif n < 6:
+            append(SeenObject(name, vals[0], vals[1], vals[2], vals[3]))  # type: ignore[arg-type]
+        else:
+            append(SeenObject(name, *vals[:6]))  # type: ignore[arg-type]
+    return "see", See(int(atom(m.group(1))), objs)
+
+
+def _global_fields(item: list) -> tuple | None:
+    """What ``_see_global`` makes of one item: GlobalObject fields, or None (skipped)."""
+    if not item or not isinstance(item[0], list):
+        return None
+    name = tuple(str(t) if isinstance(t, Quoted) else t for t in item[0])
+    vals = [float(v) for v in item[1:] if _num(v) is not None]
+    if len(vals) < 2:
+        return None
+    name[0]  # noqa: B018 - an empty name is an IndexError, as in _see_global: the generic path
+    return (name, *vals[:6])
+
+
+def _fast_see_global(text: str) -> tuple[str, object] | None:
+    m = _SEE_GLOBAL_RE.fullmatch(text)
+    if m is None:
+        return None
+    cache = _GLOBAL
+    ball = None
+    players: list[GlobalObject] = []
+    for g in _GROUP_RE.findall(m.group(2)):
+        fields = cache.get(g, cache)
+        if fields is cache:
+            try:
+                fields = _global_fields(parse(g))
+            except IndexError:
+                return None
+            _remember(cache, g, fields)
+        if fields is None:
+            continue
+        obj = GlobalObject(*fields)
+        if obj.name[0] == "b":
+            ball = obj
+        elif obj.name[0] == "p":
+            players.append(obj)
+    return "see_global", SeeGlobal(int(atom(m.group(1))), ball, players)
+
+
+def _fast_sense_body(text: str) -> tuple[str, object] | None:
+    m = _SENSE_BODY_RE.fullmatch(text)
+    if m is None:
+        return None
+    cache = _SUBS
+    subs: list[tuple[str, list]] = []
+    for g in _GROUP_RE.findall(m.group(2)):
+        entry = cache.get(g, cache)
+        if entry is cache:
+            sub = parse(g)
+            entry = ((sub[0], tuple(sub[1:]), any(isinstance(a, list) for a in sub[1:]))
+                     if sub and isinstance(sub[0], str) else None)
+            _remember(cache, g, entry)
+        if entry is None:
+            continue
+        head, args, nested = entry  # type: ignore[misc]
+        # fresh lists (SenseBody.raw keeps them): the inner ones hold atoms only (depth 2)
+        subs.append((head, [a[:] if isinstance(a, list) else a for a in args] if nested
+                     else list(args)))
+    return "sense_body", _sense_body_fields(int(atom(m.group(1))), subs)
+
+
+_FAST = {"(see ": _fast_see, "(see_": _fast_see_global, "(sens": _fast_sense_body}

@@ -38,7 +38,7 @@ import re
 
 from protocol.numfmt import fmt
 
-__all__ = ["MAX_DEPTH", "Quoted", "SexpError", "parse", "parse_many", "dumps"]
+__all__ = ["MAX_DEPTH", "Quoted", "SexpError", "atom", "parse", "parse_many", "dumps"]
 
 #: Deepest list nesting accepted. rcssserver messages nest at most ~5 deep (clang a bit more);
 #: the limit bounds the work a hostile datagram can cause.
@@ -93,6 +93,22 @@ def _atom(tok: str) -> str | int | float:
 _CACHE: dict[str, str | int | float] = {}
 _CACHE_MAX = 8192
 _MAX_CACHED_LEN = 40
+
+
+def atom(tok: str) -> str | int | float:
+    """The value ``_build`` gives the non-paren token ``tok`` (memoised in the same cache).
+
+    For readers that split a message of a known shape themselves (``agents.sensors``): the
+    same token always becomes the same value as in :func:`parse_many`'s tree.
+    """
+    v = _CACHE.get(tok)
+    if v is None:
+        v = _atom(tok)
+        if len(tok) <= _MAX_CACHED_LEN:
+            if len(_CACHE) >= _CACHE_MAX:
+                _CACHE.clear()
+            _CACHE[tok] = v
+    return v
 
 
 def _build(text: str) -> list:

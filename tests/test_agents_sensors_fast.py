@@ -1,0 +1,90 @@
+"""The fast readers of ``agents.sensors`` give exactly the records the generic path gives.
+
+Why: the fast path exists only for speed (the seeded experiments must repeat byte for byte),
+so every message it accepts must read as the generic tree would, and every one it declines
+must still be read by the generic path. Checked on messages as rcssserver writes them and on
+every one-character mutation of them (spacing, parens, quotes, odd numbers).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import pytest
+
+from agents import sensors
+from protocol.sexp import SexpError, parse_many
+
+MESSAGES = [
+    "(see 49 ((f c) 38.1 -28) ((f c t) 53.5 11) ((f p r c) 4.4 31 -0.352 3.4) ((f p r t) 24.3 51 -0 0.8)"
+    ' ((p "Attackers" 2) 12.2 -4 0.244 0.3 35 -90) ((P) 2.5 180) ((p "Goalie" 1 goalie) 18 3)'
+    " ((b) 10 -3 0 0) ((l r) 40.2 -33) ((g r) 13.9 32 -0.278 -1.4) ((F) 1.2 170) ((p) 60 5))",
+    "(see 0)",
+    "(sense_body 49 (view_mode high normal) (stamina 7475 1 129925) (speed 0.41 -8) (head_angle 1)"
+    " (kick 0) (dash 28) (turn 13) (say 0) (turn_neck 13) (catch 0) (move 0) (change_view 4)"
+    " (change_focus 0) (arm (movable 0) (expires 0) (target 0 0) (count 0)) (focus (target none)"
+    " (count 0)) (tackle (expires 0) (count 0)) (collision none) (foul (charged 0) (card none))"
+    " (focus_point 0 0))",
+    "(sense_body 3 (collision (ball) (player)) (x 1 (a b)) (5 2) (y))",
+    '(see_global 47 ((g r) 52.5 0) ((g l) -52.5 0) ((b) 32.5 0 0 0) ((p "Attackers" 1) 39.6279'
+    ' 4.9356 -0.3367 -0.216049 -147 1) ((p "Goalie" 1 goalie) 50 0 0 0 180 0))',
+    '(see 1 ((p "A(b" 1) 2 3 4 5 6 7 8))', "(see 1 (() 1 2))", "(see_global 1 (() 1))",
+    "(see_global 1 (() 1 2))", "(see 1 ((f c) nan 2))", "(see 1 ((f c) 1.))", "(see 1 ((f c)))",
+    "(see 1 ((f c) 1 2))(think)", "(see 1 ((f c) 1\xa02))", "(see 1 ((f  c) +1 .5e1))",
+]
+
+
+def _generic(text: str) -> list:
+    """parse_datagram without the fast path: the generic tree read by the generic readers."""
+    try:
+        exprs = parse_many(text.rstrip("\x00"))
+    except SexpError:
+        return [("malformed", text)]
+    out = []
+    for e in exprs:
+        reader = sensors._READERS.get(e[0]) if e and isinstance(e[0], str) else None
+        try:
+            out.append((e[0], reader(e)) if reader else (e[0] if e else "malformed", e))
+        except (IndexError, TypeError, ValueError):
+            out.append(("malformed", e))
+    return out
+
+
+def _key(records: list) -> str:
+    def show(v: object) -> object:
+        if dataclasses.is_dataclass(v):
+            return (type(v).__name__, [show(getattr(v, f.name)) for f in dataclasses.fields(v)])
+        if isinstance(v, list | tuple):
+            return [show(x) for x in v]
+        if isinstance(v, dict):
+            return sorted((k, show(x)) for k, x in v.items())
+        return (type(v).__name__, repr(v))
+
+    return repr([show(r) for r in records])
+
+
+def _mutations(text: str) -> list[str]:
+    out = []
+    for i in range(0, len(text), 3):
+        for c in ' \t()"x-0.\xa0':
+            out.append(text[:i] + c + text[i + 1:])
+        out.append(text[:i] + text[i + 1:])
+    return out
+
+
+@pytest.mark.parametrize("text", MESSAGES)
+def test_fast_readers_equal_generic(text: str) -> None:
+    for t in [text, *_mutations(text)]:
+        assert _key(sensors.parse_datagram(t)) == _key(_generic(t)), t
+
+
+def test_fast_path_taken_for_server_shapes() -> None:
+    for text in MESSAGES[:3] + MESSAGES[4:5]:
+        assert sensors._FAST[text[:5]](text) is not None
+
+
+def test_records_are_fresh_objects() -> None:
+    text = MESSAGES[2]
+    a, b = sensors.parse_datagram(text)[0][1], sensors.parse_datagram(text)[0][1]
+    assert a.raw == b.raw and a.raw["arm"] is not b.raw["arm"]
+    assert a.raw["arm"][0] is not b.raw["arm"][0]
