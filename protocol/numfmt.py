@@ -17,8 +17,7 @@ from __future__ import annotations
 
 import math
 import numbers
-
-import numpy as np
+import sys
 
 __all__ = ["MAX_MESG_SIZE", "fmt", "datagram", "decode_datagram"]
 
@@ -40,7 +39,9 @@ def _fmt_bool(x: bool) -> str:
     return "1" if x else "0"
 
 
-_BY_TYPE = {float: _fmt_float, int: _fmt_int, bool: _fmt_bool, np.float64: _fmt_float}
+# numpy.float64 joins on first sight (see ``_fmt_other``): importing numpy here would cost
+# every client process ~0.2 s CPU at start, and only the server formats numpy scalars.
+_BY_TYPE = {float: _fmt_float, int: _fmt_int, bool: _fmt_bool}
 
 
 def fmt(x: float | int | bool) -> str:
@@ -52,8 +53,18 @@ def fmt(x: float | int | bool) -> str:
     f = _BY_TYPE.get(type(x))
     if f is not None:
         return f(x)
-    if isinstance(x, (bool, np.bool_)):
-        return "1" if x else "0"
+    return _fmt_other(x)
+
+
+def _fmt_other(x: object) -> str:
+    # A numpy scalar means numpy is imported: no need to import it to recognise one.
+    np = sys.modules.get("numpy")
+    if np is not None:
+        if isinstance(x, np.bool_):
+            return "1" if x else "0"
+        if type(x) is np.float64:
+            _BY_TYPE[np.float64] = _fmt_float
+            return _fmt_float(x)  # type: ignore[arg-type]
     if isinstance(x, numbers.Integral):
         return "%d" % int(x)  # noqa: UP031
     if isinstance(x, numbers.Real):
