@@ -8,7 +8,8 @@ a ``see`` every ``visual_send_interval`` checks), v18 synch visuals at ``synch_s
 after each step, coach visuals every ``coach_visual_step``, and in synch mode the think phase at
 ``synch_offset``.
 
-In synch mode no tick sleeps: the clock only waits inside the think phase for every ``(done)``
+In synch mode no tick sleeps, and ticks where nothing can come due are skipped in one step
+(``_Schedule.next_tick``): the clock only waits inside the think phase for every ``(done)``
 (at most 1.25 s; after more than 20 missed cycles in a row the server stops), and before
 kick-off each think phase first sleeps 50 ms, as rcssserver does. In real time each tick sleeps
 to its deadline and datagrams are read every ``recv_step``.
@@ -49,6 +50,31 @@ class _Schedule:
         self.sent_synch_see = False
         self.steps = 0
 
+    def next_tick(self, lcmt: float, think_at: float) -> float:
+        """The first tick after ``lcmt`` at which a phase, the think phase (``think_at``) or the
+        end of the ``lcm_step`` can come due (synch mode).
+
+        Why: with a 100 ms step the virtual clock walks ten 10 ms ticks a cycle and most fire
+        nothing; rcssserver's SynchTimer spends nothing on them, ours spent a Python loop pass
+        and five comparisons on each. Jumping straight to the tick the unchanged comparisons
+        will next pass leaves every phase at the tick (and in the order) it fired at before:
+        clock values are whole multiples of ``TIMEDELTA``, exact in floating point, and a
+        threshold that cannot be placed (not finite) falls back to the next tick.
+        """
+        thr = min(self.sim * self.c_simt, self.sb * self.c_sbt, self.send * 0.25 * self.c_sent,
+                  self.cv * self.c_svt, think_at, self.lcm)
+        if not self.sent_synch_see:
+            thr = min(thr, self.sim * (self.c_synch_see - 1) + float(self.sp.synch_see_offset))
+        step = lcmt + TIMEDELTA
+        if not (thr < math.inf) or thr <= step:  # NaN, inf, or due at the very next tick
+            return step
+        k = math.ceil(thr / TIMEDELTA)
+        while (k - 1) * TIMEDELTA >= thr:  # guard the division's rounding both ways
+            k -= 1
+        while k * TIMEDELTA < thr:
+            k += 1
+        return max(step, k * TIMEDELTA)
+
     def phases(self, stadium: Stadium, lcmt: float) -> None:
         """The phases both timers share, in rcssserver's order: step, sense_body, visuals,
         synch visuals, coach visuals (each when its period has come round)."""
@@ -82,12 +108,12 @@ async def think_phase(stadium: Stadium, state: dict[str, int]) -> bool:
     Returns True when the server must shut down (too many missed cycles).
     """
     w = stadium.world
-    if w.time <= 0:
+    # Yield to trio once a cycle even when nobody is waited for (no clients: the loop would
+    # otherwise never give the signal watcher a chance, and SIGTERM would not stop it). A
+    # phase that waits for a (done) has yielded there already: that checkpoint is enough.
+    waited = w.time <= 0
+    if waited:
         await trio.sleep(0.05)
-    else:
-        # Yield to trio once a cycle even when nobody is waited for (no clients: the loop
-        # would otherwise never give the signal watcher a chance, and SIGTERM would not stop it).
-        await trio.lowlevel.checkpoint()
     targets = stadium.think_targets()
     for c in targets:
         c.done = False
@@ -98,6 +124,8 @@ async def think_phase(stadium: Stadium, state: dict[str, int]) -> bool:
         stadium.recv()
         if all(c.done or not c.connected for c in targets):
             state["missed"] = 0
+            if not waited:
+                await trio.lowlevel.checkpoint()
             return False
         now = trio.current_time()
         if now >= deadline:
@@ -109,6 +137,7 @@ async def think_phase(stadium: Stadium, state: dict[str, int]) -> bool:
                 return True
             return False
         await stadium.poller.wait(deadline - now)
+        waited = True
 
 
 async def run_synch(stadium: Stadium, max_cycles: int | None = None) -> None:
@@ -118,7 +147,7 @@ async def run_synch(stadium: Stadium, max_cycles: int | None = None) -> None:
     lcmt = 0.0
     state = {"missed": 0}
     while stadium.alive:
-        lcmt += TIMEDELTA
+        lcmt = s.next_tick(lcmt, s.sim * (s.c_synch - 1) + float(sp.synch_offset))
         s.phases(stadium, lcmt)
         if max_cycles is not None and s.steps >= max_cycles:
             return
