@@ -85,10 +85,14 @@ async def _serve(stadium) -> None:
     from server.timer import run_realtime, run_synch
 
     with trio.open_signal_receiver(*_SIGNALS) as signals:
+        # From here to the end of trio.run a signal outside the receiver (trio re-delivers what
+        # it had not read when the receiver closes) is counted, never raised into the loop.
+        _Signals.armed = False
         async with trio.open_nursery() as nursery:
 
             async def watch() -> None:
                 async for _ in signals:
+                    _Signals.seen += 1
                     stadium.alive = False
                     nursery.cancel_scope.cancel()
                     return
@@ -106,35 +110,57 @@ _SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
 
 
 class _SecondSignal(Exception):
-    """A signal arrived outside the trio loop: while starting up or already shutting down."""
+    """A signal arrived outside the trio loop, while a wait (start-up, the teams' exit) could
+    be cut short by it."""
 
 
-def _raise_second(signum: int, frame: object) -> None:
-    raise _SecondSignal(signum)
+class _Signals:
+    """Signals seen outside trio's receiver, and whether one may interrupt what runs now.
+
+    A Python signal handler runs between any two bytecodes, so a handler that always raises
+    can land in trio's scheduler (a TrioInternalError) or between the end of one shutdown step
+    and the next (logs left unfinished): both were seen with a second signal 0-4 ms after the
+    first under load. So the handler raises only while ``armed``, at most once per arming, and
+    only around waits that are safe to cut short; otherwise it counts the signal.
+    """
+
+    armed = False
+    seen = 0
+
+
+def _on_signal(signum: int, frame: object) -> None:
+    _Signals.seen += 1
+    if _Signals.armed:
+        _Signals.armed = False
+        raise _SecondSignal(signum)
 
 
 def _shutdown(stadium, msg: str) -> None:
     """Stadium::finalize, hurried by a second signal but never leaving broken logs.
 
     The only slow part is waiting for the teams ``server::team_l_start`` started; a second
-    signal cuts that short. Closing the logs and printing the results then run with the
-    signals blocked (a few milliseconds), and any signal that came meanwhile is dropped:
-    rcssserver, too, finalizes once and ignores what follows.
+    signal (or one that already came) cuts that short. Closing the logs and printing the
+    results run with the handler disarmed, so any signal then is only counted: rcssserver,
+    too, finalizes once and ignores what follows.
     """
+    _Signals.armed = False
     for sig in _SIGNALS:
-        signal.signal(sig, _raise_second)
-    try:
-        stadium.team_starter.kill()
-    except _SecondSignal:
-        pass
-    signal.pthread_sigmask(signal.SIG_BLOCK, _SIGNALS)
-    try:
-        stadium.finalize(msg)
-        stadium.close()
-    finally:
-        for sig in _SIGNALS:
-            signal.signal(sig, signal.SIG_IGN)
-        signal.pthread_sigmask(signal.SIG_UNBLOCK, _SIGNALS)
+        signal.signal(sig, _on_signal)
+    if _Signals.seen < 2:
+        try:
+            _Signals.armed = True
+            stadium.team_starter.kill()
+            _Signals.armed = False
+        except _SecondSignal:
+            pass
+    _Signals.armed = False
+    stadium.team_starter.kill(wait=False)
+    stadium.finalize(msg)
+    stadium.close()
+    # Python's exit puts its handlers back to the default (death by the signal, status -N):
+    # what comes after the results are out is ignored instead
+    for sig in _SIGNALS:
+        signal.signal(sig, signal.SIG_IGN)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -192,8 +218,9 @@ def main(argv: list[str] | None = None) -> int:
     gc.freeze()
     # From here a signal, even before trio's receiver is in place (or after it is gone),
     # shuts the game down with its logs finished.
+    _Signals.armed = True
     for sig in _SIGNALS:
-        signal.signal(sig, _raise_second)
+        signal.signal(sig, _on_signal)
     try:
         p, c, o = stadium.ports
         print(VERSION, flush=True)
@@ -205,6 +232,7 @@ def main(argv: list[str] | None = None) -> int:
         pass
     finally:
         # Stadium::finalize (a no-op after game over): the logs are completed and renamed
+        _Signals.armed = False
         _shutdown(stadium, "Server Killed. Exiting...")
     return 0
 

@@ -14,16 +14,10 @@ from __future__ import annotations
 
 import pytest
 
-from bench.soak import fuzz, match, monitors, spoof
+from bench.soak import fuzz, kill, match, monitors, signals, spoof
 
 
-# kill is left to ``make soak``: on a loaded two-core machine its short version fails in some
-# runs (no disconnect line, no reply to the reconnects) and the cause is not found yet (see
-# docs/reliability.md, "open"); tests/test_server_vanished.py covers a killed client in make test.
-# signals too: a second signal 0-30 ms after the first once ended the server with status 1 and
-# logs that did not parse (fresh-clone make test, 2026-12-20): open in issue 15.
-# tests/test_server_signals.py covers single signals in make test.
-@pytest.mark.parametrize("check", [fuzz, spoof, monitors, match],
+@pytest.mark.parametrize("check", [fuzz, spoof, monitors, match, kill, signals],
                          ids=lambda m: m.__name__.rsplit(".", 1)[-1])
 def test_soak_check_short(check) -> None:
     result = check.run(short=True)

@@ -5,12 +5,12 @@ goalie and a player of Lions, a Tigers player, the trainer and the Lions online 
 their eye on, so the synch server waits for their ``(done)``), a monitor, each a process of its
 own (bench/soak/client.py), and an observer monitor here. One after another, player, goalie,
 trainer, online coach and monitor are SIGKILLed; each time the server must print rcssserver's
-line for it and the game must go on for 10 more cycles (5 in the short version). Then the kinds
-come back: ``(reconnect Lions 2)`` and ``(reconnect Lions 1)`` (answered ``(error
+line for it (the players by the numbers the server gave them: goalie and player connect
+together, so either may be Lions 1) and the game must go on for 10 more cycles (5 in the short
+version). Then the kinds come back: ``(reconnect Lions N)`` for both (answered ``(error
 cannot_reconnect_while_playon)`` in play_on, else ``(reconnect SIDE MODE)``: with scripted
 clients that never kick, play_on is set by the observer, and the half-time kick-off mode
-stands when the reconnects come through), a new trainer
-(``(init ok)``), a new online coach (rcssserver closes a team's coach port for good: ``(error
+stands when the reconnects come through), a new trainer (``(init ok)``), a new online coach (rcssserver closes a team's coach port for good: ``(error
 connection_failed)``) and a new monitor (the parameter messages). Pass: all of that, and the
 game reaches time_over ("Game Over. Exiting...").
 """
@@ -82,8 +82,7 @@ def one_mode(synch: bool, half_time: int, after: int = 10) -> tuple[bool, dict[s
                                      ("tigers", "Tigers", "1"), ("trainer", "", ""),
                                      ("monitor", "", ""), ("olcoach", "Lions", "")):
                 if kind == "olcoach":
-                    for p in procs.values():
-                        _first_line(p)
+                    first = {k: _first_line(p) for k, p in procs.items()}
                 port = {"trainer": srv.coach_port, "olcoach": srv.olcoach_port}.get(kind, srv.port)
                 # the Tigers player paces a synch game at 50 cycles/s: the kills must come
                 # during play, not after a game that ran as fast as the clients answer
@@ -91,12 +90,21 @@ def one_mode(synch: bool, half_time: int, after: int = 10) -> tuple[bool, dict[s
                 procs[kind] = _client("player" if kind == "tigers" else kind, port, team, unum,
                                       pace)
             _first_line(procs["olcoach"])
+            # the server numbers a team's players in the order they connect: the goalie and
+            # the player start together, so either may be Lions 1 (the goalie flag is no unum)
+            unums = {}
+            for kind in ("player", "goalie"):
+                m = re.match(r"\(init [lr] (\d+) ", first[kind])
+                unums[kind] = m.group(1) if m else "?"
+            gone_lines = dict(LINES, player=f"A player disconnected : (Lions {unums['player']})",
+                         goalie=f"A player disconnected : (Lions {unums['goalie']})")
+            fig["unums"] = f"player={unums['player']},goalie={unums['goalie']}"
             ok &= obs.wait_cycle(5)
             obs.udp.send("(change_mode play_on)")  # a monitor may, in coach mode
             for kind in KINDS:
                 at = obs.time
                 kill(procs.pop(kind))
-                seen = srv.wait_line(LINES[kind], timeout=20)
+                seen = srv.wait_line(gone_lines[kind], timeout=20)
                 goes_on = obs.wait_cycle(at + after)
                 fig[f"{kind}_killed_at"] = at
                 ok &= seen and goes_on
@@ -113,8 +121,8 @@ def one_mode(synch: bool, half_time: int, after: int = 10) -> tuple[bool, dict[s
                     replies[kind] = "(no reply)"
                 finally:
                     u.close()
-            for kind, unum in (("player", "2"), ("goalie", "1")):
-                procs[f"re_{kind}"] = _client("reconnect", srv.port, "Lions", unum)
+            for kind in ("player", "goalie"):
+                procs[f"re_{kind}"] = _client("reconnect", srv.port, "Lions", unums[kind])
             for kind in ("player", "goalie"):
                 p = procs[f"re_{kind}"]
                 lines = [_first_line(p)]

@@ -65,7 +65,8 @@ def one(sig: signal.Signals, cycles: int, second: signal.Signals | None, rng: ra
         rcg = [p for p in logs.iterdir() if p.suffix == ".rcg"]
         rcl = [p for p in logs.iterdir() if p.suffix == ".rcl"]
         if rc != 0 or not _RESULTS.search(out) or len(rcg) != 1 or len(rcl) != 1:
-            return False, f"rc={rc} logs={sorted(p.name for p in logs.iterdir())}"
+            tail = " | ".join(out.strip().splitlines()[-3:])
+            return False, f"rc={rc} logs={sorted(p.name for p in logs.iterdir())} out: {tail}"
         game = read_rcg(rcg[0])
         read_rcl(rcl[0])
         last_line = rcg[0].read_text().splitlines()[-1]

@@ -43,9 +43,10 @@ class TeamStarter:
         if self.children[1] is None and right and st.world.team_names[0] is not None:
             self.children[1] = self._start(right)
 
-    def kill(self) -> None:
-        """Stadium::killTeams: SIGINT to every started team (once: a second call, e.g. after a
-        second signal cut the waiting short, returns at once)."""
+    def kill(self, wait: bool = True) -> None:
+        """Stadium::killTeams: SIGINT to every started team, then (``wait``) up to a second for
+        each to exit. Once: a second call, e.g. after a second signal cut the waiting short,
+        returns at once."""
         if getattr(self, "_killed", False):
             return
         self._killed = True
@@ -57,7 +58,7 @@ class TeamStarter:
                 except OSError:
                     pass
         for child in self.children:
-            if child is not None:
+            if child is not None and wait:
                 try:
                     child.wait(timeout=1.0)
                 except subprocess.TimeoutExpired:
