@@ -25,11 +25,13 @@ LATE_LIMIT_MS = 50.0
 
 
 def run(short: bool = False) -> Result:
-    params = ["server::synch_mode=false", "server::auto_mode=true"]
+    # no extra time or penalties: scripted teams often draw, and a drawn match would go on
+    # past its 6,000 cycles (a run on 2026-12-20 was at cycle 6,909 of extra time at the limit)
+    params = ["server::synch_mode=false", "server::auto_mode=true",
+              "server::nr_extra_halfs=0", "server::penalty_shoot_outs=false"]
     if short:
         params += ["server::half_time=10", "server::nr_normal_halfs=1", "server::kick_off_wait=5",
-                   "server::game_over_wait=5", "server::connect_wait=100",
-                   "server::nr_extra_halfs=0", "server::penalty_shoot_outs=false"]
+                   "server::game_over_wait=5", "server::connect_wait=100"]
     socks: list[Udp] = []
     teams = []
     with SoakServer(params, seed=None) as srv:
