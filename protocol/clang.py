@@ -70,6 +70,26 @@ class _Ver:
             self.lo, self.hi = lo, hi
 
 
+# bison's C++ parser cannot grow its stack (YYSTYPE is no trivial type): past YYINITDEPTH = 200
+# states, initial one included, it fails with "memory exhausted". Measured on rcssserver 19: 94
+# nested (not ...) in an info message parse, 95 do not (tests/differential: clang_deep).
+STACK_LIMIT = 199
+
+
+def _nt(rule):  # noqa: ANN001, ANN202 - a method decorator
+    """A nonterminal: whatever it shifted, once reduced it is one symbol on the stack."""
+
+    def reduced(self, *args):  # noqa: ANN001, ANN002, ANN202
+        base = self.sp
+        out = rule(self, *args)
+        self.sp = base + 1
+        return out
+
+    reduced.__name__ = rule.__name__
+    reduced.__doc__ = rule.__doc__
+    return reduced
+
+
 class _Parser:
     def __init__(self, toks: list[tuple[str, object]], freeform_size: int) -> None:
         self.toks = toks
@@ -77,6 +97,7 @@ class _Parser:
         self.freeform_size = freeform_size
         self.builder = _Ver()
         self.msg: _Ver | None = None
+        self.sp = 0  # symbols on bison's stack, beside its initial state
 
     # ---------------------------------------------------------------- tokens
     def peek(self, k: int = 0) -> str:
@@ -86,8 +107,15 @@ class _Parser:
     def take(self, kind: str) -> object:
         if self.peek() != kind:
             raise _Fail(kind)
-        self.i += 1
+        self.skip()
         return self.toks[self.i - 1][1]
+
+    def skip(self) -> None:
+        """Shift the next token: one more symbol on the LALR stack of rcssserver's parser."""
+        self.i += 1
+        self.sp += 1
+        if self.sp >= STACK_LIMIT:
+            raise _Fail("memory exhausted")
 
     def ver(self, lo: int, hi: int | None = None) -> None:
         hi = lo if hi is None else hi
@@ -109,22 +137,28 @@ class _Parser:
             raise _Fail("var")
         return v
 
+    @_nt
     def num(self) -> str:
         if self.peek() == "INT":
             return g(float(self.take("INT")))  # type: ignore[arg-type]
         return g(self.take("REAL"))  # type: ignore[arg-type]
 
     def many(self, first: str, rule: object) -> list[str]:
-        """One or more of ``rule`` while the next token is ``first``."""
+        """One or more of ``rule`` while the next token is ``first`` (a left-recursive list:
+        on the stack it is one symbol, plus the item being read)."""
+        base = self.sp
         out = [rule()]  # type: ignore[operator]
         while self.peek() == first:
             out.append(rule())  # type: ignore[operator]
+            self.sp = base + 1
         return out
 
     def until_rp(self, rule: object) -> list[str]:
+        base = self.sp
         out = [rule()]  # type: ignore[operator]
         while self.peek() != ")":
             out.append(rule())  # type: ignore[operator]
+            self.sp = base + 1
         return out
 
     # ---------------------------------------------------------------- messages
@@ -142,10 +176,11 @@ class _Parser:
         self.ver(*ver)
         return Message(kind, text, self.msg.lo, self.msg.hi)
 
+    @_nt
     def message(self) -> Message:
         self.take("(")
         head = self.peek()
-        self.i += 1
+        self.skip()
         if head == "meta":
             toks = self.until_rp(self.meta_token)
             self.take(")")
@@ -177,6 +212,7 @@ class _Parser:
             return self.built("del", f"(delete {ids})", 8)
         raise _Fail("message")
 
+    @_nt
     def meta_token(self) -> str:
         self.take("(")
         self.take("ver")
@@ -184,10 +220,11 @@ class _Parser:
         self.take(")")
         return f"(ver {v})"
 
+    @_nt
     def token(self) -> str:
         self.take("(")
         if self.peek() == "clear":
-            self.i += 1
+            self.skip()
             self.take(")")
             return "(clear)"
         ttl = self.take("INT")
@@ -196,10 +233,11 @@ class _Parser:
         self.take(")")
         return f"({ttl} {cond} " + " ".join(dirs) + ")"
 
+    @_nt
     def define_token(self) -> str:
         self.take("(")
         head = self.peek()
-        self.i += 1
+        self.skip()
         if head == "definerule":
             rid = self.var()
             mode = self.take("model") if self.peek() == "model" else self.take("direc")
@@ -216,6 +254,7 @@ class _Parser:
         self.take(")")
         return f'({head} "{name}" {body})'
 
+    @_nt
     def activation(self) -> str:
         self.take("(")
         on = self.take("ONOFF")
@@ -223,10 +262,11 @@ class _Parser:
         self.take(")")
         return f"({on} {ids})"
 
+    @_nt
     def id_list(self) -> str:
         """RuleIDList::print: ``all``, one id bare, more in parentheses."""
         if self.peek() == "all":
-            self.i += 1
+            self.skip()
             return "all"
         if self.peek() == "VAR":
             return self.var()
@@ -235,6 +275,7 @@ class _Parser:
         self.take(")")
         return ids[0] if len(ids) == 1 else "(" + " ".join(ids) + ")"
 
+    @_nt
     def rule(self) -> str:
         if self.peek() != "(" or self.peek(1) == "VAR":
             return self.id_list()
@@ -248,6 +289,7 @@ class _Parser:
         return f"({cond} " + " ".join(items) + ")"
 
     # ---------------------------------------------------------------- directives, actions
+    @_nt
     def directive(self) -> str:
         if self.peek() == "STR":
             return f'"{self.name()}"'
@@ -259,12 +301,13 @@ class _Parser:
         self.take(")")
         return f"({do} {team} {players} " + "".join(acts) + ")"
 
+    @_nt
     def action(self) -> str:
         if self.peek() == "STR":
             return f'"{self.name()}"'
         self.take("(")
         head = self.peek()
-        self.i += 1
+        self.skip()
         if head in ("pos", "home", "oline", "dribble", "clear"):
             body = self.region()
         elif head in ("mark", "tackle"):
@@ -287,12 +330,14 @@ class _Parser:
             self.ver(8)
         return f"({head} {body})" if body else f"({head})"
 
+    @_nt
     def bmove_set(self) -> str:
         self.take("{")
         moves = set(self.many("BMOVE", lambda: self.take("BMOVE")))
         self.take("}")
         return "{" + "".join(_BMOVE_CHARS[m] for m in sorted(moves)) + "}"  # type: ignore[index]
 
+    @_nt
     def unum(self) -> str:
         kind = self.peek()
         if kind == "INT":
@@ -301,21 +346,25 @@ class _Parser:
         self.ver(8)
         return v
 
+    @_nt
     def unum_set(self) -> str:
         self.take("{")
+        base = self.sp
         items = [self.unum()]
         while self.peek() != "}":
             items.append(self.unum())
+            self.sp = base + 1
         self.take("}")
         return "{" + " ".join(reversed(items)) + "}"
 
     # ---------------------------------------------------------------- conditions
+    @_nt
     def condition(self) -> str:
         if self.peek() == "STR":
             return f'"{self.name(stripped=False)}"'
         self.take("(")
         head = self.peek()
-        self.i += 1
+        self.skip()
         if head in ("true", "false"):
             out = f"({head})"
         elif head == "ppos":
@@ -346,7 +395,7 @@ class _Parser:
             what = self.peek()
             if what not in ("time", "opp_goals", "our_goals", "goal_diff"):
                 raise _Fail("comparison")
-            self.i += 1
+            self.skip()
             out = f"({what} {op} {value})"
         else:
             raise _Fail("condition")
@@ -356,6 +405,7 @@ class _Parser:
         return out
 
     # ---------------------------------------------------------------- regions, points
+    @_nt
     def region(self) -> str:
         if self.peek() == "STR":
             return f'"{self.name()}"'
@@ -363,7 +413,7 @@ class _Parser:
             return self.point()
         self.take("(")
         head = self.peek()
-        self.i += 1
+        self.skip()
         if head == "null":
             out = "(null)"
         elif head in ("quad", "tri", "rec"):
@@ -382,16 +432,17 @@ class _Parser:
             self.ver(7 if head == "quad" else 8)
         return out
 
+    @_nt
     def point(self) -> str:
         self.take("(")
         if self.peek() != "pt":
             out = self.point_expr(0)
             self.take(")")
             return out
-        self.i += 1
+        self.skip()
         kind = self.peek()
         if kind == "ball":
-            self.i += 1
+            self.skip()
             out = "(pt ball)"
         elif kind == "TEAM":
             team = self.take("TEAM")
@@ -417,8 +468,10 @@ class _Parser:
             prec = 1 if op in "*/" else 0
             if prec < min_prec:
                 break
-            self.i += 1
+            base = self.sp - 1  # the left operand, reduced to one point_list
+            self.skip()
             right = self.point_expr(prec + 1)
+            self.sp = base + 1
             self.ver(8)
             left = f"({left} {op} {right})"
         return left

@@ -149,4 +149,49 @@ def _clang_windows() -> dict:
                             "server::freeform_send_period=3", "server::say_coach_cnt_max=4"])
 
 
-SCENARIOS = [_clang_messages(), _clang_malformed(), _clang_windows()]
+def _deep(kind: str, depth: int) -> str:
+    """A CLang message nested ``depth`` times in one of its recursive rules."""
+    do = "(do our {1} (pos (pt 0 0)))"
+    if kind == "not":  # (not (not ... (true)))
+        return f"(say (info (10 {'(not ' * depth}(true){')' * depth} {do})))"
+    if kind == "and":  # (and (and ... (true) (false)) (false))
+        return f"(say (advice (10 {'(and ' * depth}(true){' (false))' * depth} {do})))"
+    if kind == "pt":  # ((pt 1 1) + ((pt 1 1) + ... (pt 0 0)))
+        pt = "((pt 1 1) + " * depth + "(pt 0 0)" + ")" * depth
+        return f"(say (info (10 (true) (do our {{1}} (pos {pt})))))"
+    if kind == "ptrel":  # (pt 1 2 (pt 1 2 ... (pt 0 0)))
+        pt = "(pt 1 2 " * depth + "(pt 0 0)" + ")" * depth
+        return f"(say (info (10 (true) (do our {{1}} (pos {pt})))))"
+    if kind == "reg":  # (reg (reg ... (null)) (null))
+        reg = "(reg " * depth + "(null)" + " (null))" * depth
+        return f"(say (info (10 (bpos {reg}) {do})))"
+    if kind == "rule":  # nested rules: ((true) ((true) ... r1))
+        rule = "((true) " * depth + "r1" + ")" * depth
+        return f"(say (define (definerule r2 model {rule})))"
+    # a long unum set at the bottom of nested conditions
+    unums = "{" + " ".join(str(1 + k % 11) for k in range(40)) + "}"
+    return f"(say (info (10 {'(not ' * depth}(bowner our {unums}){')' * depth} {do})))"
+
+
+# Each nesting at the deepest rcssserver's parser takes and one past it (where the emulated
+# stack of protocol.clang, STACK_LIMIT, put them), and far past it.
+DEEP = {"not": [94, 95, 400, 1340], "and": [94, 95, 570], "pt": [60, 61, 600],
+        "ptrel": [45, 46], "reg": [93, 94], "rule": [94, 95], "unums": [93, 94]}
+
+
+def _clang_deep() -> dict:
+    s = Script()
+    s.at(0, "a1", "(clang (ver 7 8))")
+    phase = 1
+    for kind, ds in DEEP.items():
+        for d in ds:
+            s.at(phase, "coach_l", _deep(kind, d))
+            phase += 1
+    clients = [trainer(15), player("a1", "Left", 15), olcoach("coach_l", "Left", 15)]
+    return scenario("clang_deep", "deeply nested CLang (not, and, point arithmetic, relative "
+                    "points, regions, rules, a long unum set) at the deepest rcssserver's "
+                    "parser takes (its bison stack of 200 states), one past it, and up to a "
+                    "datagram's size", clients, s, phase + 2)
+
+
+SCENARIOS = [_clang_messages(), _clang_malformed(), _clang_windows(), _clang_deep()]
