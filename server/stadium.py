@@ -21,11 +21,12 @@ from protocol.init_messages import player_init_messages
 from protocol.numfmt import datagram
 from protocol.player_types import generate as generate_player_types
 from server.coaches.online_coach import OnlineCoaches
+from server.coaches.team_graphic import TeamGraphics
 from server.coaches.team_start import TeamStarter
 from server.coaches.trainer import TrainerCommands
 from server.logs.gamelog import GameLogger
 from server.logs.keepaway_log import KeepawayLog
-from server.logs.monitor import MonitorHub
+from server.logs.monitor import MSG_BOARD, MonitorHub, coach_board_text
 from server.logs.results import results_text
 from server.net.clients import Client, CoachClient, MonitorClient, PlayerClient
 from server.net.init_parser import parse_olcoach_init, parse_player_port_init, parse_trainer_init
@@ -147,6 +148,7 @@ class Stadium:
         self.monitor_hub = MonitorHub(self)
         self.online_coaches = OnlineCoaches(self)
         self.team_starter = TeamStarter(self)
+        self.team_graphics = TeamGraphics()
         self.logger = GameLogger(self)
         self.keepaway_log = KeepawayLog.open(self)
         self._errors_seen: set[str] = set()
@@ -693,6 +695,21 @@ class Stadium:
             self.last_playon_start = self.world.time
         if mode not in ("goal_l", "goal_r"):
             self.referee_say(mode)
+
+    def coach_audio(self, coach: CoachClient | None, msg: str) -> None:
+        """Stadium::sendCoachAudio: the trainer's ``say`` (as the referee) or an online coach's
+        freeform message, to the listeners, the game log and, with send_comms, the monitors."""
+        self.sensors.coach_audio(coach, msg)
+        side = None if coach is None else coach.side
+        who = "referee" if side is None else ("online_coach_left", "online_coach_right")[side]
+        self.logger.coach_say(who, msg)
+        self.coach_board(who, msg)
+
+    def coach_board(self, who: str, msg: str) -> None:
+        """With send_comms, a coach's message on the monitors' board (sendCoachAudio and
+        sendCoachStdAudio's last part)."""
+        if self.sp.send_comms:
+            self.monitor_hub.send_msg_all(MSG_BOARD, coach_board_text(who, msg))
 
     def referee_say(self, msg: str) -> None:
         """Stadium::sendRefereeAudio: every listener, then the logs."""

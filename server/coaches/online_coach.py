@@ -29,6 +29,7 @@ from collections import deque
 from typing import TYPE_CHECKING, Any
 
 from protocol import clang
+from server.coaches.team_graphic import parse_command, parse_xpm
 from server.net.compression import scanf_level
 from server.net.init_parser import c_int, scan_say_message
 from server.physics.world import DISCARD, GOALIE, LEFT, RIGHT, SLOT_SIDE, STAND, TEAM_SIZE, slot_of
@@ -242,6 +243,7 @@ class OnlineCoaches:
                                                   c.clang_max) else "(unsupported_clang)")
             st.send(c, f"(hear {t} {name} {heard})")
         st.logger.coach_say(name, f"{t_recv} {msg.text}")
+        st.coach_board(name, f"{t_recv} {msg.text}")
 
     # -------------------------------------------------------------- commands
     def execute(self, coach: CoachClient, text: str) -> None:
@@ -332,7 +334,7 @@ class OnlineCoaches:
                 if msg is None:
                     st.send(coach, "(error illegal_command_form)")
                     return
-                st.sensors.coach_audio(coach, msg)
+                st.coach_audio(coach, msg)
                 st.send(coach, "(ok say)")
             else:
                 st.send(coach, "(error said_too_many_messages)")
@@ -442,37 +444,26 @@ class OnlineCoaches:
         st.send(coach, f"(ok change_player_type {unum} goalie)")
 
     def team_graphic(self, coach: CoachClient, side: int, text: str) -> None:
+        """OnlineCoach::team_graphic: one 8x8 tile, stored, logged and trickled to monitors."""
         st = self.st
         if st.world.play_mode != "before_kick_off":
             st.send(coach, "(warning only_before_kick_off)")
             return
-        mm = re.match(r"\s*\(\s*team_graphic\s*\(\s*(\d+)\s+(\d+)\s+(.*)\)\s*\)\s*$", text, re.S)
-        if not mm:
+        at = parse_command(text)
+        if at is None:
             st.send(coach, "(error illegal_command_form)")
             return
-        x, y = c_int(mm.group(1)), c_int(mm.group(2))
+        x, y = at
         if x >= 32 or y >= 8:
             st.send(coach, "(warning invalid_tile_location)")
-        rows = re.findall(r'"([^"]*)"', mm.group(3))
-        xpm = _xpm_size(rows)
+        xpm = parse_xpm(text)
         if xpm is None:
             st.send(coach, "(error invalid_xpm_data)")
             return
-        if xpm != (8, 8):
+        rows, width, height, _ = xpm
+        if width != 8 or height != 8:
             st.send(coach, "(warning invalid_tile_size)")
             return
+        st.team_graphics.add(side, x, y, rows)
         st.logger.team_graphic(side, x, y, rows)
         st.send(coach, f"(ok team_graphic {x} {y})")
-
-
-def _xpm_size(rows: list[str]) -> tuple[int, int] | None:
-    """XPMHolder: ``"W H NCOLORS CPP"``, the colour lines, then H rows of W*CPP characters."""
-    if not rows:
-        return None
-    head = rows[0].split()
-    if len(head) < 4 or not all(h.isdigit() for h in head[:4]):
-        return None
-    wdt, hgt, ncol, cpp = (c_int(h) for h in head[:4])
-    if len(rows) != 1 + ncol + hgt or any(len(r) != wdt * cpp for r in rows[1 + ncol:]):
-        return None
-    return wdt, hgt

@@ -94,7 +94,7 @@ class TrainerCommands:
             if msg is None:
                 reply("(error illegal_command_form)")
                 return
-            st.sensors.coach_audio(None, msg)
+            st.coach_audio(None, msg)
             reply("(ok say)")
         elif com in ("ear", "eye"):
             mm = re.match(r"\s*\(\s*" + com + r"\s+([^ ()]{1,15})\s*\)", text)

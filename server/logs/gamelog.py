@@ -34,7 +34,8 @@ from pathlib import Path
 from typing import IO, TYPE_CHECKING, Any
 
 from protocol.param_table import RCSS_VERSION
-from server.logs.monitor import MSG_BOARD, param_messages, show_body, team_text
+from server.coaches.team_graphic import tile_text
+from server.logs.monitor import MSG_BOARD, coach_board_text, param_messages, show_body, team_text
 from server.logs.monitor_json import (
     msg_document,
     param_documents,
@@ -177,7 +178,7 @@ class GameLogger:
     def coach_say(self, who: str, msg: str) -> None:
         if (self.game is not None and self.st.sp.record_messages
                 and self.st.world.play_mode not in ("before_kick_off", "time_over")):
-            self.msg(MSG_BOARD, f"({who} {msg})"[:MAX_DISPLAY])
+            self.msg(MSG_BOARD, coach_board_text(who, msg))
 
     # -------------------------------------------------------------- game log
     def msg(self, board: int, text: str, force: bool = False) -> None:
@@ -198,9 +199,7 @@ class GameLogger:
         if self.json:
             self.game.write(",\n" + team_graphic_document(side, x, y, xpm))
             return
-        tile = " ".join('"' + row.replace("\t", " ") + '"' for row in xpm)
-        self.msg(MSG_BOARD, f"(team_graphic_{'l' if side == 0 else 'r'} ({x} {y} {tile})",
-                 force=True)
+        self.msg(MSG_BOARD, tile_text(side, x, y, xpm), force=True)
 
     def write_cycle(self) -> None:
         """Logger::writeGameLog then flush (Stadium::sendDisp)."""

@@ -16,6 +16,7 @@ v3-v5 monitors receive whichever format was built first; we build each version's
 from __future__ import annotations
 
 import math
+import random
 import re
 import struct
 from typing import TYPE_CHECKING, Any
@@ -24,7 +25,13 @@ import numpy as np
 
 from protocol.init_messages import player_param_message, player_type_message, server_param_message
 from protocol.numfmt import datagram, fmt
-from server.logs.monitor_json import msg_document, param_documents, show_document
+from server.coaches.team_graphic import tile_text
+from server.logs.monitor_json import (
+    msg_document,
+    param_documents,
+    show_document,
+    team_graphic_document,
+)
 from server.net.compression import scanf_level
 from server.net.init_parser import c_int
 from server.physics.world import LEFT, NUM_SLOTS, SLOT_SIDE, SLOT_UNUM, slot_of
@@ -36,6 +43,14 @@ if TYPE_CHECKING:  # pragma: no cover
 __all__ = ["MonitorHub", "show_body", "param_messages", "PLAY_MODE_ID", "MSG_BOARD", "LOG_BOARD"]
 
 MSG_BOARD = 1
+MAX_DISPLAY = 2048  # max_message_length_for_display
+_COACH_MSG = MAX_DISPLAY - 38  # "(%s %.Ns)" with N = max_message_length_for_display - (MaxMesg - MaxCoachMesg)
+
+
+def coach_board_text(who: str, msg: str) -> str:
+    """Stadium::sendCoachAudio / sendCoachStdAudio's line for the board and the game log:
+    ``(WHO MSG)``, the message cut at 2,010 characters and the whole at 2,047 (snprintf)."""
+    return f"({who} {msg[:_COACH_MSG]})"[:MAX_DISPLAY - 1]
 LOG_BOARD = 2
 SHOWINFO_SCALE = 16.0
 SHOWINFO_SCALE2 = 65536.0
@@ -151,6 +166,7 @@ class MonitorHub:
     def __init__(self, stadium: Stadium) -> None:
         self.st = stadium
         self._cache: dict[int, tuple[tuple[int, int], bytes]] = {}
+        self._order_rng = random.Random(f"monitor order {stadium.seed}")
         if not PLAY_MODE_ID:
             PLAY_MODE_ID.update(_play_mode_ids())
 
@@ -169,13 +185,30 @@ class MonitorHub:
 
     # -------------------------------------------------------------- shows
     def show_datagram(self, version: int) -> bytes:
+        """This cycle's show for a monitor of ``version``.
+
+        rcssserver's DispSenderMonitorV3::sendShow keeps one cached text for every v3, v4 and
+        v5 monitor, made by whichever of them is sent first after the time or the stoppage
+        time changed; and Stadium::udp_recv_message shuffles the monitors before every read.
+        So each cycle all text monitors get the same show, in the version of one of them
+        taken at random (a v3 monitor beside a v5 one sees focus points in some cycles): a
+        random stream of its own here, so that no other draw moves.
+        """
         st = self.st
         w = st.world
         key = (w.time, w.stoppage_time)
         v = -1 if version < 0 else min(max(int(version), 1), 5)
-        hit = self._cache.get(v)
+        slot = 3 if v >= 3 else v
+        hit = self._cache.get(slot)
         if hit is not None and hit[0] == key:
             return hit[1]
+        if v >= 3:
+            texts = sorted({min(int(m.version), 5) for m in st.monitors
+                            if m.connected and m.version >= 3})
+            if len(texts) > 1:
+                counts = [sum(1 for m in st.monitors if m.connected and m.version >= 3
+                              and min(int(m.version), 5) == t) for t in texts]
+                v = self._order_rng.choices(texts, weights=counts)[0]
         if v < 0:
             data = datagram(show_document(st))
         elif v >= 3:
@@ -186,7 +219,7 @@ class MonitorHub:
             data = self._binary_v2()
         else:
             data = self._binary_v1()
-        self._cache[v] = (key, data)
+        self._cache[slot] = (key, data)
         return data
 
     def send_shows(self) -> None:
@@ -201,6 +234,21 @@ class MonitorHub:
             except OSError:
                 # Stadium::removeDisconnectedClients: the monitor is gone
                 st.disconnect(mon)
+                continue
+            if st.team_graphics.tiles[0] or st.team_graphics.tiles[1]:
+                self._send_team_graphics(mon)
+
+    def _send_team_graphics(self, mon: MonitorClient) -> None:
+        """Monitor::sendShow's second half: the tiles this monitor has not had yet."""
+        st = self.st
+        graphics = st.team_graphics
+        for side, x, y in graphics.due(mon.sent_graphics,
+                                       st.world.play_mode == "before_kick_off"):
+            xpm = graphics.tiles[side][(x, y)]
+            if mon.version < 0:
+                st.send(mon, team_graphic_document(side, x, y, xpm))
+            else:
+                self.send_msg(mon, MSG_BOARD, tile_text(side, x, y, xpm))
 
     def send_msg(self, mon: MonitorClient, board: int, msg: str) -> None:
         st = self.st

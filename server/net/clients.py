@@ -74,4 +74,5 @@ class CoachClient(Client):
 
 @dataclass(eq=False)
 class MonitorClient(Client):
-    pass
+    # Monitor::M_left_sent_graphics / M_right_sent_graphics: the (x, y) tiles already sent
+    sent_graphics: tuple[set, set] = field(default_factory=lambda: (set(), set()))

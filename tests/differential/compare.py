@@ -169,6 +169,13 @@ def message_leaves(client: str, phase: int, texts: list[str]) -> dict[str, str]:
         tree = parse(text) if doc is None else None
         if doc is not None:
             head, body = doc
+        elif text.startswith("\0\x02") and "(" in text[:8]:
+            # a v1/v2 monitor's binary msg (mode 2, board, a C string): rcssserver sends the
+            # whole union, and past the string's NUL it holds whatever the stack held (a
+            # pointer's bytes, from one run to the next): compared up to the NUL
+            start = text.index("(")
+            head, body = "BINMSG", {"/header": text[:start].encode("latin-1").hex(),
+                                    "/text": text[start:].split("\0", 1)[0]}
         elif tree is None or len(tree) != 1 or isinstance(tree[0], str):
             head, body = "RAW", {"/text": text}
         else:
@@ -183,10 +190,37 @@ def message_leaves(client: str, phase: int, texts: list[str]) -> dict[str, str]:
     return out
 
 
+_RECV_ROW = re.compile(r'^\(row \(msg (\d+) 2 "Recv ([^:"]*):')
+
+
+def _recv_rows_as_senders(items: list[list[Any]]) -> list[list[Any]]:
+    """A game log's ``(msg T 2 "Recv WHO: ...")`` lines (record_messages: every datagram
+    received) as one ``(recv_senders T WHO...)`` row per cycle, sorted. rcssserver shuffles its
+    players before every read, so their order within a cycle is a draw, and it copies each text
+    with strncpy into a buffer it never terminates: past the real text come bytes the stack
+    held before ("(done))", "(done)e_mode play_on..."). Who sent how many per cycle is what
+    both servers fix."""
+    kept: list[list[Any]] = []
+    senders: dict[int, list[str]] = defaultdict(list)
+    phase = None
+    for ph, text in items:
+        m = _RECV_ROW.match(text)
+        if m:
+            senders[int(m.group(1))].append(m.group(2))
+            phase = ph
+        else:
+            kept.append([ph, text])
+    for t in sorted(senders):
+        kept.append([phase, f"(recv_senders {t} {' '.join(sorted(senders[t]))})"])
+    return kept
+
+
 def record_leaves(record: dict[str, list[list[Any]]], period: int | None = None
                   ) -> dict[str, str]:
     out: dict[str, str] = {}
     for client, items in record.items():
+        if client.startswith("file:"):
+            items = _recv_rows_as_senders(items)
         by_phase: dict[int, list[str]] = defaultdict(list)
         for phase, text in items:
             by_phase[int(phase)].append(text)

@@ -171,6 +171,7 @@ def file_messages(path: Path, root: Path) -> list[str]:
         elif line.startswith(("#", "[", "]")):
             out.append('(comment "' + line.replace('"', "'") + '")')
         elif line.strip():
+            line = _RESULT.sub(r"(result DATE ", line)  # an RCG's result message
             out.append("(row " + " ".join(line.split("\t")) + ")")
     return out
 
