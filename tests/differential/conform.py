@@ -12,10 +12,11 @@ from __future__ import annotations
 import argparse
 import os
 import shlex
+import signal
 import sys
 from concurrent.futures import ThreadPoolExecutor
 
-from tests.differential import store
+from tests.differential import runner, store
 from tests.differential.compare import Result, compare
 from tests.differential.runner import (
     OtherSchedule,
@@ -79,6 +80,16 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     names = args.names or [s["name"] for s in ALL]
     command = shlex.split(args.server) if args.server else None
+
+    def stop(signum: int, frame: object) -> None:
+        # the scenarios run in threads that a signal does not stop: end their servers, then
+        # the process, at once
+        runner.stop_all_live()
+        print(f"conform: stopped by signal {signum}", file=sys.stderr, flush=True)
+        os._exit(128 + signum)
+
+    for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
+        signal.signal(sig, stop)
     total = Result()
     missing = [n for n in names if n not in BY_NAME or not store.path_of(n).exists()]
     # scenarios are independent (each has its own server on its own ports): run a few at once

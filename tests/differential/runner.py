@@ -101,6 +101,21 @@ def our_server_command() -> list[str]:
     return [python, "-m", "server", "--no-conf"]
 
 
+LIVE: set[Server] = set()  # every Server not closed yet (conform's signal handler stops them)
+
+
+def stop_all_live() -> None:
+    """Kill every server still running and delete its scratch directory (a conform stopped by
+    a signal must leave no server behind)."""
+    for srv in list(LIVE):
+        try:
+            srv.proc.kill()
+        except OSError:
+            pass
+        shutil.rmtree(srv.workdir, ignore_errors=True)
+        LIVE.discard(srv)
+
+
 class Server:
     """One server process on free ports, in a scratch directory, stopped and reaped on exit."""
 
@@ -117,6 +132,7 @@ class Server:
         self.log = open(Path(self.workdir) / "server.out", "w+b")  # noqa: SIM115
         self.proc = subprocess.Popen(args, cwd=self.workdir, stdout=self.log,
                                      stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, env=env)
+        LIVE.add(self)
         deadline = time.monotonic() + START_WAIT
         while not set(self.ports) <= _bound_udp_ports():
             if self.proc.poll() is not None:
@@ -141,6 +157,7 @@ class Server:
             except subprocess.TimeoutExpired:
                 self.proc.kill()
                 self.proc.wait(5)
+        LIVE.discard(self)
         self.log.close()
         files = {}
         for pattern in keep:
