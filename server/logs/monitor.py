@@ -98,22 +98,64 @@ def _qa(a: Any, prec: float = 0.0001) -> list[float]:
     return (np.rint(np.asarray(a, dtype=np.float64) / prec) * prec).tolist()
 
 
+# An inactive player's show record by everything it prints (as bytes: -0.0 and 0.0 print
+# differently). Inactive slots never move, and most of the 22 are inactive in an RL game, so
+# their records repeat; an active player's record is printed afresh every time.
+_RECORDS: dict[tuple[int, float, int, bytes], str] = {}
+
+
 def show_body(st: Stadium, version: int) -> str:
     """The ball and the 22 player records of a show (serializer v3, v4 or v5)."""
     w = st.world
     sp = st.sp
     bx, by, bvx, bvy = _qa([w.ball_pos[0], w.ball_pos[1], w.ball_vel[0], w.ball_vel[1]])
     parts = [f" ((b) {bx:g} {by:g} {bvx:g} {bvy:g})"]
-    ptd = int(sp.point_to_duration)
+    count_cols = [w.kick_count, w.dash_count, w.turn_count, w.catch_count, w.move_count,
+                  w.turn_neck_count, w.change_view_count, w.say_count, w.tackle_count,
+                  w.arm_count, w.focus_count]
+    if version >= 5:
+        count_cols.append(w.change_focus_count)
+    arm_on = w.arm_timer < int(sp.point_to_duration)
+    base = float(sp.visible_angle)
+    records: list[str | None] = [None] * NUM_SLOTS
+    keys: dict[int, tuple[int, float, int, bytes]] = {}
+    idle = np.flatnonzero(~w.active)
+    if idle.size:
+        table = np.column_stack([
+            w.pos, w.vel, w.body, w.neck, w.arm_dest, w.focus_dist, w.focus_dir, w.ptype,
+            w.shown_state, arm_on, w.view_width, w.synch_see, w.view_quality, w.stamina,
+            w.effort, w.recovery, w.capacity, w.focus_target, *count_cols,
+        ]).astype(np.float64)[idle]
+        raw = table.tobytes()
+        row = table.shape[1] * 8
+        for k, s in enumerate(idle.tolist()):
+            key = keys[s] = (version, base, s, raw[k * row:(k + 1) * row])
+            records[s] = _RECORDS.get(key)
+    missing = [s for s in range(NUM_SLOTS) if records[s] is None]
+    if missing:
+        fresh = _records(st, version, arm_on, count_cols, base, missing)
+        if len(_RECORDS) > 20_000:
+            _RECORDS.clear()
+        for s, rec in fresh.items():
+            records[s] = rec
+            if s in keys:
+                _RECORDS[keys[s]] = rec
+    parts.extend(records)  # type: ignore[arg-type]
+    return "".join(parts)
+
+
+def _records(st: Stadium, version: int, arm_on: np.ndarray, count_cols: list[Any],
+             base: float, slots: list[int]) -> dict[int, str]:
+    """The show records of ``slots``, printed (SerializerMonitorStdv3/v4/v5)."""
+    w = st.world
     px, py = _qa(w.pos[:, 0]), _qa(w.pos[:, 1])
     vx, vy = _qa(w.vel[:, 0]), _qa(w.vel[:, 1])
     body, neck = _qa(w.body, 0.001), _qa(w.neck, 0.001)
     ax, ay = _qa(w.arm_dest[:, 0]), _qa(w.arm_dest[:, 1])
     fd, fa = _qa(w.focus_dist), _qa(w.focus_dir)
-    base = float(sp.visible_angle)
     ptype = w.ptype.tolist()
     state = w.shown_state.tolist()
-    arm = (w.arm_timer < ptd).tolist()
+    arm = arm_on.tolist()
     width = w.view_width.tolist()
     synch = w.synch_see.tolist()
     high = w.view_quality.tolist()
@@ -121,13 +163,9 @@ def show_body(st: Stadium, version: int) -> str:
     recovery, capacity = w.recovery.tolist(), w.capacity.tolist()
     active = w.active.tolist()
     target = w.focus_target.tolist()
-    cols = [w.kick_count, w.dash_count, w.turn_count, w.catch_count, w.move_count,
-            w.turn_neck_count, w.change_view_count, w.say_count, w.tackle_count, w.arm_count,
-            w.focus_count]
-    if version >= 5:
-        cols.append(w.change_focus_count)
-    counts = np.stack(cols, axis=1).tolist()
-    for s in range(NUM_SLOTS):
+    counts = np.stack(count_cols, axis=1).tolist()
+    out = {}
+    for s in slots:
         st_ = state[s]
         rec = (f" (({_SIDE[s // 11]} {s % 11 + 1}) {ptype[s]} {f'{st_:#x}' if st_ else '0'}"
                f" {px[s]:g} {py[s]:g} {vx[s]:g} {vy[s]:g} {body[s]:g} {neck[s]:g}")
@@ -144,8 +182,8 @@ def show_body(st: Stadium, version: int) -> str:
         ft = target[s]
         if active[s] and ft >= 0:
             rec += f" (f {_SIDE[ft // 11]} {ft % 11 + 1})"
-        parts.append(rec + " (c " + " ".join(map(str, counts[s])) + "))")
-    return "".join(parts)
+        out[s] = rec + " (c " + " ".join(map(str, counts[s])) + "))"
+    return out
 
 
 def team_text(st: Stadium) -> str:
