@@ -15,6 +15,7 @@ import json
 import os
 import shutil
 import socket
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -108,23 +109,37 @@ def ours() -> list[str]:
     return [sys.executable, "-m", "server", "--no-conf"]
 
 
-def run() -> dict:
+def run(players_list: tuple[int, ...] = PLAYERS, monitors_list: tuple[int, ...] = MONITORS
+        ) -> dict:
+    """``BENCH_REPEAT=N`` (default 1) measures each configuration N times, ours and rcssserver
+    alternating, and prints the medians (the ratio is the median of the N side-by-side
+    ratios)."""
     rcss = os.environ.get("RCSSSERVER")
+    repeat = max(1, int(os.environ.get("BENCH_REPEAT", "1")))
     out: dict[str, object] = {}
-    for monitors in MONITORS:
-        for players in PLAYERS:
+    for monitors in monitors_list:
+        for players in players_list:
             if players == 6 and monitors:
                 continue
             key = f"{players:2d} players, {monitors} monitors: cycles per server-CPU s"
-            a = measure(ours(), players, monitors)
+            a_runs, b_runs = [], []
+            for _ in range(repeat):
+                a_runs.append(measure(ours(), players, monitors))
+                if rcss:
+                    b_runs.append(measure([rcss], players, monitors))
+            a = statistics.median(a_runs)
             if rcss:
-                b = measure([rcss], players, monitors)
-                out[key] = f"ours {a:8.0f}   rcssserver {b:8.0f}   ratio {a / b:5.2f}"
+                b = statistics.median(b_runs)
+                ratio = statistics.median(x / y for x, y in zip(a_runs, b_runs, strict=True))
+                out[key] = f"ours {a:8.0f}   rcssserver {b:8.0f}   ratio {ratio:5.2f}"
             else:
                 out[key] = f"ours {a:8.0f}"
     return out
 
 
 if __name__ == "__main__":
-    for k, v in run().items():
+    # python -m bench.cycle_cost_bench [PLAYERS,... [MONITORS,...]]
+    pl = tuple(int(x) for x in sys.argv[1].split(",")) if len(sys.argv) > 1 else PLAYERS
+    mo = tuple(int(x) for x in sys.argv[2].split(",")) if len(sys.argv) > 2 else MONITORS
+    for k, v in run(pl, mo).items():
         print(f"{k:58s} {v}")

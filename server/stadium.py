@@ -741,6 +741,7 @@ class Stadium:
         if t == 0 and left:
             self.online_coaches.subs.assign_player_types()
         self.change_play_mode("kick_off_l" if left else "kick_off_r")
+        self.log("Kick_off_left" if left else "Kick_off_right")
 
     def recover_players(self) -> None:
         idx = np.flatnonzero(self.world.active)

@@ -423,17 +423,25 @@ class Referee:
         total = (half_time_cycles(sp) * int(sp.nr_normal_halfs)
                  + extra_half_time_cycles(sp) * int(sp.nr_extra_halfs))
         if w.play_mode == "before_kick_off" and w.time < total:
+            # rcssserver prints each wait's line when it starts (its counter still full)
             if connected_players == NUM_SLOTS or w.time > 0:
+                if self.kick_off_wait == int(sp.kick_off_wait):
+                    self.host.log("Waiting to kick off")
                 if self.kick_off_wait > 0:
                     self.kick_off_wait -= 1
-            elif self.connect_wait > 0:
-                self.connect_wait -= 1
+            else:
+                if self.connect_wait == int(sp.connect_wait):
+                    self.host.log("Waiting for players to connect")
+                if self.connect_wait > 0:
+                    self.connect_wait -= 1
             if self.kick_off_wait <= 0 or self.connect_wait <= 0:
                 self.host.kick_off()
         else:
             self.kick_off_wait = max(0, int(sp.kick_off_wait))
             self.connect_wait = max(0, int(sp.connect_wait))
         if w.play_mode == "time_over":
+            if self.game_over_wait == int(sp.game_over_wait):
+                self.host.log("Waiting after end of match")
             if self.game_over_wait > 0:
                 self.game_over_wait -= 1
             if self.game_over_wait <= 0:
