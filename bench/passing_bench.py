@@ -23,9 +23,23 @@ EPISODES = 150
 
 
 def run(episodes: int = EPISODES, design: str = "role") -> dict:
+    """Ours; with ``RCSSSERVER=/path/to/rcssserver`` also rcssserver right after, with the same
+    clients and seed, and the ratio of episodes per minute (above 1: ours is faster)."""
+    rcss = os.environ.get("RCSSSERVER")
+    ours = one(episodes, design, os.environ.get("ROLESOCCER_BENCH_SERVER"))
+    if not rcss:
+        return ours
+    theirs = one(episodes, design, rcss)
+    out = dict(ours)
+    out.update({f"rcssserver_{k}": v for k, v in theirs.items() if k != "design"})
+    a, b = ours["passing_episodes_per_minute"], theirs["passing_episodes_per_minute"]
+    out["episodes_per_minute_ratio_ours_to_rcssserver"] = round(a / b, 2) if b else None
+    return out
+
+
+def one(episodes: int, design: str, server: str | None) -> dict:
     from coach.cli import main
 
-    server = os.environ.get("ROLESOCCER_BENCH_SERVER")
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "bench"
         argv = ["train", "passing", "--design", design, "--episodes", str(episodes),
