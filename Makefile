@@ -12,6 +12,7 @@ $(STAMP): pyproject.toml
 	$(PY) -m venv $(VENV)
 	$(BIN)/pip install --quiet --upgrade pip
 	$(BIN)/pip install --quiet -e '.[dev]'
+	$(BIN)/python -m compileall -q protocol server agents coach   # bytecode even where Python writes none
 	$(BIN)/python -m server --warm-up   # compiled kernels into numba's cache: a fast first start
 	touch $(STAMP)
 
