@@ -17,7 +17,6 @@ import re
 __all__ = ["TeamGraphics", "parse_command", "parse_xpm", "tile_text"]
 
 _WS = " \t\n\v\f\r"
-_UINT = re.compile(r"[+-]?\d+")
 _INT = re.compile(r"[+-]?\d+")
 _LINE_MAX = 8191  # XPMHolder's "%8191[^\"]"
 
@@ -59,15 +58,25 @@ def parse_command(text: str) -> tuple[int, int] | None:
         if not text.startswith(lit, i):
             return None
         i += len(lit)
+    got = _scan_numbers(text, i, 2, _c_uint)
+    if got is None:
+        return None
+    (x, y), _ = got
+    return x, y
+
+
+def _scan_numbers(s: str, i: int, count: int, convert) -> tuple[list[int], int] | None:  # noqa: ANN001
+    """``count`` conversions of ``%u`` or ``%d`` from ``i`` (white space skipped before each):
+    (values, end), or None where one does not match."""
     out = []
-    for _ in range(2):
-        i = _skip(text, i)
-        m = _UINT.match(text, i)
+    for _ in range(count):
+        i = _skip(s, i)
+        m = _INT.match(s, i)
         if not m:
             return None
-        out.append(_c_uint(m.group()))
+        out.append(convert(m.group()))
         i = m.end()
-    return out[0], out[1]
+    return out, i
 
 
 def _quoted_line(s: str, i: int) -> tuple[str | None, int]:
@@ -97,15 +106,10 @@ def parse_xpm(command: str) -> tuple[list[str], int, int, int] | None:
     i = _skip(command, cur)
     if i >= len(command) or command[i] != '"':
         return None
-    i += 1
-    nums = []
-    for _ in range(4):
-        i = _skip(command, i)
-        m = _INT.match(command, i)
-        if not m:
-            return None
-        nums.append(_c_int(m.group()))
-        i = m.end()
+    got = _scan_numbers(command, i + 1, 4, _c_int)
+    if got is None:
+        return None
+    nums, i = got
     i = _skip(command, i)
     if i >= len(command) or command[i] != '"':
         return None
