@@ -34,6 +34,12 @@ SEED = 1
 # phases, so many attempts are cheap; (2/3)**40 leaves one failure in 10**7.
 # The signature spans 40 phases: two lcm phases can agree for 12 and part later.
 ATTEMPTS = 40
+# On a quiet machine a run lands on the same phase nearly every time (see_timing_v18 with seed
+# 1: 12 runs of 12 on the other one), so after a run on another phase the next waits a little
+# before its first client, a different wait each time. The first run never waits: a wait lets
+# the server idle through more pre-kick-off cycles, which can move its random draws
+# (trainer_commands_v8's noise), and most scenarios need no second run.
+DELAYS = (0.0, 0.03, 0.06, 0.09, 0.12, 0.15, 0.18, 0.21, 0.24, 0.27)
 
 
 def check(name: str, command: list[str] | None = None) -> Result:
@@ -51,7 +57,8 @@ def check(name: str, command: list[str] | None = None) -> Result:
         last = attempt == ATTEMPTS - 1  # the last run is played out and compared whatever it is
         try:
             ours = play(sc, command or our_server_command(), seed=SEED,
-                        signature=None if last else want)
+                        signature=None if last else want,
+                        start_delay=DELAYS[attempt % len(DELAYS)])
         except OtherSchedule:
             continue
         except ScenarioError as e:

@@ -310,11 +310,14 @@ def think_phase(clients: list[Client]) -> None:
 
 
 def play(scenario: dict[str, Any], command: Sequence[str], seed: int | None = None,
-         signature: list[Any] | None = None) -> dict[str, list[list[Any]]]:
+         signature: list[Any] | None = None, start_delay: float = 0.0
+         ) -> dict[str, list[list[Any]]]:
     """Run ``scenario`` against the server started by ``command``; return each client's record.
 
     With ``signature`` (a reference's ``schedule_signature``) the run stops with
-    ``OtherSchedule`` once its first phases show a different one.
+    ``OtherSchedule`` once its first phases show a different one. ``start_delay`` seconds pass
+    between the server's ports being bound and the first client: another moment on its lcm
+    clock (``conform`` varies it when runs keep landing on another phase).
     """
     server = Server(command, scenario.get("params", []), seed)
     clients: dict[str, Client] = {}
@@ -362,6 +365,8 @@ def play(scenario: dict[str, Any], command: Sequence[str], seed: int | None = No
                     record[c.name].append([phase, _normalise(text, server)])
                 c.inbox = []
 
+        if start_delay > 0:
+            time.sleep(start_delay)
         connect(0)
         for phase in range(int(scenario["cycles"])):
             if server.proc.poll() is not None:
