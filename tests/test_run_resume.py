@@ -27,7 +27,9 @@ from coach.experiments import passing
 from tests.agents_harness import RCSS, needs_server
 from tests.runproc import Runner, needs_proc, rows
 
-SEED, TOTAL, EVERY = 5, 6, 3
+# TOTAL leaves room after the first checkpoint: with the faster clients a quiet machine played
+# episodes 4-6 before a SIGTERM sent at episode 4 took effect (the run ended "interrupted" at 6)
+SEED, TOTAL, EVERY = 5, 12, 3
 
 
 def _train(out: Path, *extra: str) -> int:
@@ -77,7 +79,9 @@ def test_a_stopped_and_resumed_run_ends_as_an_unbroken_one(tmp_path: Path) -> No
     b = json.loads((broken / "summary.json").read_text())
     for key in ("episodes", "outcomes", "cycles", "passes_per_episode", "mean_return"):
         assert a[key] == b[key], key
-    assert b["interrupted"] is False and b["resumed_from"] == EVERY
+    # resumed from the last checkpoint before the stop
+    assert b["interrupted"] is False and b["resumed_from"] == \
+        stopped["episodes"] // EVERY * EVERY
     assert sorted(p.name for p in (broken / "checkpoints").iterdir()) == [f"ckpt-{TOTAL:07d}"]
 
 
