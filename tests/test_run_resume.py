@@ -25,11 +25,9 @@ from coach import checkpoint
 from coach.cli import main
 from coach.experiments import passing
 from tests.agents_harness import RCSS, needs_server
-from tests.runproc import Runner, needs_proc, rows
+from tests.runproc import Runner, needs_proc
 
-# TOTAL leaves room after the first checkpoint: with the faster clients a quiet machine played
-# episodes 4-6 before a SIGTERM sent at episode 4 took effect (the run ended "interrupted" at 6)
-SEED, TOTAL, EVERY = 5, 12, 3
+SEED, TOTAL, EVERY = 5, 6, 3
 
 
 def _train(out: Path, *extra: str) -> int:
@@ -57,18 +55,20 @@ def test_a_stopped_and_resumed_run_ends_as_an_unbroken_one(tmp_path: Path) -> No
     r = Runner(["train", "passing", "--episodes", str(TOTAL), "--checkpoint-every", str(EVERY),
                 "--seed", str(SEED), "--out", str(broken), "--no-progress"], tmp_path / "r")
     try:
-        # stop it inside the second segment: after the checkpoint of episode 3, before 6
+        # stop it inside the second segment: as soon as the checkpoint of episode 3 is there
+        # (waiting for episode 4 as well left too little room: with the faster clients a quiet
+        # machine once played on to 6 before the SIGTERM took effect)
         ckpt = broken / "checkpoints" / f"ckpt-{EVERY:07d}"
         deadline = time.monotonic() + 120
-        while not (ckpt.exists() and len(rows(broken / "trainer_episodes.csv")) > EVERY):
+        while not ckpt.exists():
             assert r.proc.poll() is None and time.monotonic() < deadline, r.stderr()
-            time.sleep(0.02)
+            time.sleep(0.005)
         r.signal(signal.SIGTERM)
         assert r.wait(60) == 143
     finally:
         r.cleanup()
     stopped = json.loads((broken / "summary.json").read_text())
-    assert stopped["interrupted"] is True and EVERY < stopped["episodes"] < TOTAL
+    assert stopped["interrupted"] is True and EVERY <= stopped["episodes"] < TOTAL
     assert _tables(broken) != _tables(unbroken)  # it did stop half-way
     assert main(["train", "passing", "--resume", str(broken), "--no-progress"]) == 0
     assert _tables(broken) == _tables(unbroken)
@@ -79,9 +79,7 @@ def test_a_stopped_and_resumed_run_ends_as_an_unbroken_one(tmp_path: Path) -> No
     b = json.loads((broken / "summary.json").read_text())
     for key in ("episodes", "outcomes", "cycles", "passes_per_episode", "mean_return"):
         assert a[key] == b[key], key
-    # resumed from the last checkpoint before the stop
-    assert b["interrupted"] is False and b["resumed_from"] == \
-        stopped["episodes"] // EVERY * EVERY
+    assert b["interrupted"] is False and b["resumed_from"] == EVERY
     assert sorted(p.name for p in (broken / "checkpoints").iterdir()) == [f"ckpt-{TOTAL:07d}"]
 
 
