@@ -65,7 +65,11 @@ def test_full_match_through_both_halves_and_time_over(tmp_path: Path) -> None:
     rcg = read_rcg(rcg_files[0])
     assert rcg.version == 6
     assert rcg.playmodes[0] == (1, "kick_off_l")
-    assert (3001, "kick_off_r") in rcg.playmodes  # second half, kick-off by the right team
+    # second half, kick-off by the right team: a new play mode at 3001, unless a left goal just
+    # before half time had already put the game in kick_off_r (seen: goal_l at 2963, then
+    # kick_off_r from 2964 to 3043)
+    at_half = [mode for t, mode in rcg.playmodes if t <= 3001][-1]
+    assert at_half == "kick_off_r", [pm for pm in rcg.playmodes if 2900 <= pm[0] <= 3100]
     assert rcg.playmodes[-1] == (6000, "time_over")
     times = [s.time for s in rcg.shows]
     assert times == sorted(times) and times[0] == 1 and times[-1] == 6000
