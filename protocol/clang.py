@@ -143,23 +143,22 @@ class _Parser:
             return g(float(self.take("INT")))  # type: ignore[arg-type]
         return g(self.take("REAL"))  # type: ignore[arg-type]
 
-    def many(self, first: str, rule: object) -> list[str]:
-        """One or more of ``rule`` while the next token is ``first`` (a left-recursive list:
-        on the stack it is one symbol, plus the item being read)."""
+    def items(self, rule: object, more: object) -> list[str]:
+        """One or more of ``rule`` while ``more()`` holds: a left-recursive list, one symbol on
+        the stack plus the item being read."""
         base = self.sp
         out = [rule()]  # type: ignore[operator]
-        while self.peek() == first:
+        while more():  # type: ignore[operator]
             out.append(rule())  # type: ignore[operator]
             self.sp = base + 1
         return out
 
-    def until_rp(self, rule: object) -> list[str]:
-        base = self.sp
-        out = [rule()]  # type: ignore[operator]
-        while self.peek() != ")":
-            out.append(rule())  # type: ignore[operator]
-            self.sp = base + 1
-        return out
+    def many(self, first: str, rule: object) -> list[str]:
+        """One or more of ``rule`` while the next token is ``first``."""
+        return self.items(rule, lambda: self.peek() == first)
+
+    def until_rp(self, rule: object, close: str = ")") -> list[str]:
+        return self.items(rule, lambda: self.peek() != close)
 
     # ---------------------------------------------------------------- messages
     def command(self) -> Message:
@@ -349,11 +348,7 @@ class _Parser:
     @_nt
     def unum_set(self) -> str:
         self.take("{")
-        base = self.sp
-        items = [self.unum()]
-        while self.peek() != "}":
-            items.append(self.unum())
-            self.sp = base + 1
+        items = self.until_rp(self.unum, "}")
         self.take("}")
         return "{" + " ".join(reversed(items)) + "}"
 
