@@ -99,7 +99,7 @@ async def _serve(stadium) -> None:
 
             nursery.start_soon(watch)
             if stadium.sp.synch_mode:
-                await run_synch(stadium)
+                await run_synch(stadium, own_thread=True)
             else:
                 await run_realtime(stadium)
             nursery.cancel_scope.cancel()

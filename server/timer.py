@@ -29,6 +29,10 @@ __all__ = ["run_synch", "run_realtime", "think_phase", "TIMEDELTA"]
 TIMEDELTA = 10.0  # ms
 MAX_MSEC_WAITED = 25 * 50
 MAX_CYCLES_MISSED = 20
+# synch mode: the think phase waits for (done) by blocking in the poller for at most BLOCK_S at
+# a time, and yields to trio (signals) when YIELD_S have passed since it last did
+BLOCK_S = 0.05
+YIELD_S = 0.02
 
 
 def _run(stadium: Stadium, phase: Any) -> None:
@@ -117,18 +121,26 @@ class _Schedule:
             self.c_svt = 1 if self.q_svt <= self.c_svt else self.c_svt + 1
 
 
-async def think_phase(stadium: Stadium, state: dict[str, int]) -> bool:
+async def think_phase(stadium: Stadium, state: dict[str, float]) -> bool:
     """Stadium::doSendThink: send ``(think)``, read datagrams until every ``(done)`` is in.
 
     Returns True when the server must shut down (too many missed cycles).
+
+    When the server has the thread to itself (``state["own_thread"]``, the real server), the
+    wait blocks in the poller, not in trio (see ``Poller.block``). Trio still gets the thread
+    every ``YIELD_S`` of wall time, and at the latest after each ``BLOCK_S`` of waiting, so a
+    SIGTERM is seen within about 50 ms, and with no client at all the loop still yields.
+    Otherwise (a test that runs clients as tasks of the same trio run, or under a mock clock)
+    it waits through trio, which lets those tasks run and the clock jump.
     """
     w = stadium.world
-    # Yield to trio once a cycle even when nobody is waited for (no clients: the loop would
-    # otherwise never give the signal watcher a chance, and SIGTERM would not stop it). A
-    # phase that waits for a (done) has yielded there already: that checkpoint is enough.
+    poller = stadium.poller
+    own = bool(state.get("own_thread"))
     waited = w.time <= 0
     if waited:
+        poller.flush()
         await trio.sleep(0.05)
+        state["yielded"] = trio.current_time()
     targets = stadium.think_targets()
     for c in targets:
         c.done = False
@@ -139,7 +151,13 @@ async def think_phase(stadium: Stadium, state: dict[str, int]) -> bool:
         stadium.recv()
         if all(c.done or not c.connected for c in targets):
             state["missed"] = 0
-            if not waited:
+            # Yield to trio now and then even when nobody is waited for (no clients: the
+            # loop would otherwise never give the signal watcher a chance).
+            if own and trio.current_time() - state.get("yielded", 0.0) >= YIELD_S:
+                poller.flush()
+                await trio.lowlevel.checkpoint()
+                state["yielded"] = trio.current_time()
+            elif not own and not waited:
                 await trio.lowlevel.checkpoint()
             return False
         now = trio.current_time()
@@ -151,30 +169,45 @@ async def think_phase(stadium: Stadium, state: dict[str, int]) -> bool:
                 stadium.log("Waiting too long for clients! Exiting")
                 return True
             return False
-        await stadium.poller.wait(deadline - now)
         waited = True
+        if not own:
+            await poller.wait(deadline - now)  # other tasks of this trio run may be the clients
+            continue
+        ready = poller.block(min(deadline - now, BLOCK_S))
+        if not ready or now - state.get("yielded", 0.0) >= YIELD_S:
+            await trio.lowlevel.checkpoint()
+            state["yielded"] = trio.current_time()
 
 
-async def run_synch(stadium: Stadium, max_cycles: int | None = None) -> None:
-    """SynchTimer::run. ``max_cycles`` stops after that many simulation steps (for tests)."""
+async def run_synch(stadium: Stadium, max_cycles: int | None = None, *,
+                    own_thread: bool = False) -> None:
+    """SynchTimer::run. ``max_cycles`` stops after that many simulation steps (for tests).
+    ``own_thread``: nothing else runs in this trio run but the signal watcher (see
+    :func:`think_phase`)."""
     s = _Schedule(stadium.sp)
     sp = stadium.sp
     lcmt = 0.0
-    state = {"missed": 0}
-    while stadium.alive:
-        lcmt = s.next_tick(lcmt, s.sim * (s.c_synch - 1) + float(sp.synch_offset))
-        s.phases(stadium, lcmt)
-        if max_cycles is not None and s.steps >= max_cycles:
-            return
-        if lcmt >= s.sim * (s.c_synch - 1) + float(sp.synch_offset):
-            if await think_phase(stadium, state):
-                stadium.alive = False
-            _run(stadium, stadium.end_think_phase)
-            s.c_synch += 1
-        if lcmt >= s.lcm:
-            lcmt = 0.0
-            s.c_synch = 1
-            s.c_synch_see = 1
+    state: dict[str, float] = {"missed": 0, "yielded": trio.current_time(),
+                               "own_thread": own_thread}
+    stadium.poller.defer = True  # see Poller.flush: sent at the next read or wait
+    try:
+        while stadium.alive:
+            lcmt = s.next_tick(lcmt, s.sim * (s.c_synch - 1) + float(sp.synch_offset))
+            s.phases(stadium, lcmt)
+            if max_cycles is not None and s.steps >= max_cycles:
+                return
+            if lcmt >= s.sim * (s.c_synch - 1) + float(sp.synch_offset):
+                if await think_phase(stadium, state):
+                    stadium.alive = False
+                _run(stadium, stadium.end_think_phase)
+                s.c_synch += 1
+            if lcmt >= s.lcm:
+                lcmt = 0.0
+                s.c_synch = 1
+                s.c_synch_see = 1
+    finally:
+        stadium.poller.defer = False
+        stadium.poller.flush()
 
 
 async def run_realtime(stadium: Stadium, max_cycles: int | None = None) -> None:

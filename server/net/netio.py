@@ -17,7 +17,12 @@ the machine is (a 5 ms budget on a loaded machine took a coach's init before the
 team's first player that had arrived earlier, and the coach was refused).
 
 Sends are plain non-blocking ``sendto``: a full socket buffer or a vanished peer never blocks the
-cycle; the datagram is dropped and counted, as a UDP server must.
+cycle; the datagram is dropped and counted, as a UDP server must. In synch mode the timer sets
+``defer``: sends are queued and go out, in the order they were made, at the next read or wait
+(:meth:`Poller.flush`). Nothing is read between a synch step and its think phase, so no client
+can tell, except that a cycle's sense_body, see and think reach it back to back: it wakes once
+a cycle instead of once a datagram, and so does the server's CPU (a wake-up of a client on
+loopback is paid inside the sender's ``sendto``).
 
 A client's own socket is connected to the client's address, as rcssserver's RemoteClient is, so
 the kernel reports the ICMP "port unreachable" its vanished process causes: the next send or
@@ -71,6 +76,8 @@ class Poller:
         self._refused: list[socket.socket] = []
         self._connected: set[int] = set()
         self._resume: tuple[int, int] | None = None  # where a drain cut short stopped
+        self.defer = False
+        self._queue: list[tuple[socket.socket, bytes, Addr]] = []
 
     def open_socket(self, host: str, port: int, handler: Handler, group: int = 0,
                     peer: Addr | None = None) -> socket.socket:
@@ -103,6 +110,7 @@ class Poller:
         return sock
 
     def close_socket(self, sock: socket.socket) -> None:
+        self.flush()  # what was said to the client before it left still goes
         fd = sock.fileno()
         self._connected.discard(fd)
         self._refused = [s for s in self._refused if s is not sock]
@@ -116,6 +124,22 @@ class Poller:
         sock.close()
 
     def send(self, sock: socket.socket, data: bytes, addr: Addr) -> None:
+        if self.defer:
+            self._queue.append((sock, data, addr))
+            return
+        self._send_now(sock, data, addr)
+
+    def flush(self) -> None:
+        """Send what ``defer`` queued, in order."""
+        if self._queue:
+            queue, self._queue = self._queue, []
+            for sock, data, addr in queue:
+                self._send_now(sock, data, addr)
+
+    def _send_now(self, sock: socket.socket, data: bytes, addr: Addr) -> None:
+        if sock.fileno() < 0:  # closed while its datagram was queued: the client has gone
+            self.stats.send_failed += 1
+            return
         try:
             sock.sendto(data, addr)
             self.stats.sent += 1
@@ -147,6 +171,7 @@ class Poller:
 
     def drain(self) -> int:
         """Read every datagram waiting on any socket now; return how many were handled."""
+        self.flush()
         handled = 0
         order = self._order
         budget = DRAIN_BUDGET
@@ -203,8 +228,18 @@ class Poller:
                         self._resume = order.get(fd, (99, 0))
                         return handled
 
+    def block(self, timeout: float) -> bool:
+        """Block the thread (not just this task) until some socket is readable or ``timeout``
+        seconds pass; True if one is. For the synch timer's think phase, where nothing else in
+        the server has work to do: a trio wait costs a cancel scope, an epoll registration and
+        a pass of trio's scheduler each time, which with few clients was a good part of a
+        cycle. The caller still yields to trio often enough for signals to be seen."""
+        self.flush()
+        return bool(self._ep.poll(max(timeout, 0.0), 1))
+
     async def wait(self, timeout: float) -> None:
         """Sleep until some socket is readable or ``timeout`` seconds pass."""
+        self.flush()
         if timeout <= 0:
             await trio.lowlevel.checkpoint()
             return
@@ -212,6 +247,7 @@ class Poller:
             await trio.lowlevel.wait_readable(self._ep.fileno())
 
     def close(self) -> None:
+        self.flush()
         for sock, _ in list(self._handlers.values()):
             self.close_socket(sock)
         self._ep.close()
