@@ -118,7 +118,7 @@ class Stadium:
         self.pparams = ensure_params(sp, self.player_types)
         self.world = new_world(sp, self.player_types)
         physics.init_weather(self.world, sp, self.rng)
-        self.commands = Commands()
+        self.commands = Commands.blank()
         self.poller = Poller(on_error=self._handler_error)
         self._commands_applied = False
         self.alive = True
@@ -792,7 +792,7 @@ class Stadium:
         """Stadium::step: execute the think phase's commands and advance the world."""
         cmds = self.commands
         applied = self._commands_applied
-        self.commands = Commands()
+        self.commands = Commands.blank()
         self._commands_applied = False
         self.online_coaches.new_step()
         physics.step(self.world, cmds, self.rng, self.pparams, referee=self.referee,
@@ -842,8 +842,7 @@ class Stadium:
 
     def _shuffled_players(self) -> list[PlayerClient]:
         clients = [self.players[s] for s in sorted(self.players)]
-        order = self.rng.permutation(len(clients))
-        return [clients[i] for i in order]
+        return [clients[i] for i in self.rng.permutation(len(clients)).tolist()]
 
     def think_targets(self) -> list[Client]:
         """Who gets ``(think)`` and must answer ``(done)``: every enabled player, and eye-on

@@ -200,7 +200,8 @@ class OnlineCoaches:
         w = st.world
         for side in (LEFT, RIGHT):
             win = self.windows[side]
-            self._flush_queue(side)
+            if win.queue:
+                self._flush_queue(side)
             if win.update_time < 0 or w.time - win.update_time >= int(st.sp.clang_win_size):
                 sp = st.sp
                 win.left = {"define": int(sp.clang_define_win), "meta": int(sp.clang_meta_win),

@@ -173,6 +173,28 @@ class Commands:
         return bool((self.kind != NONE).any())
 
     @classmethod
+    def blank(cls) -> Commands:
+        """A cycle with no command yet, as ``Commands()`` is, built from three array copies.
+
+        Why: the stadium starts one every cycle, and the dataclass's 17 default factories
+        (``np.zeros`` / ``np.full`` each) cost more than the rest of an idle step's Python.
+        The fields are rows of three blocks here; no code relies on them being separate
+        allocations (a field that is reassigned simply stops being a row).
+        """
+        c = cls.__new__(cls)
+        i = _BLANK_INT.copy()
+        f = _BLANK_FLOAT.copy()
+        (c.kind, c.view_width, c.view_quality, c.say, c.point, c.attention) = i[:6]
+        c.leg_kind = i[6:8]
+        (c.arg1, c.arg2, c.turn_neck_moment, c.point_dist, c.point_dir, c.focus_moment_dist,
+         c.focus_moment_dir) = f[:7]
+        c.leg_power = f[7:9]
+        c.leg_dir = f[9:11]
+        c.foul = np.zeros(NUM_SLOTS, dtype=bool)
+        c.order = None
+        return c
+
+    @classmethod
     def from_dict(cls, per_slot: Mapping[int, Iterable[tuple]],
                   order: list[int] | None = None) -> Commands:
         """``{slot: [("dash", 100, 0), ("turn_neck", 30), ("change_view", "narrow"), ...]}``:
@@ -188,3 +210,15 @@ class Commands:
                 else:
                     getattr(c, name)(slot, *args)
         return c
+
+
+def _blank_blocks() -> tuple[np.ndarray, np.ndarray]:
+    d = Commands()
+    ints = np.stack([d.kind, d.view_width, d.view_quality, d.say, d.point, d.attention,
+                     *d.leg_kind]).astype(np.int64)
+    floats = np.stack([d.arg1, d.arg2, d.turn_neck_moment, d.point_dist, d.point_dir,
+                       d.focus_moment_dist, d.focus_moment_dir, *d.leg_power, *d.leg_dir])
+    return ints, floats
+
+
+_BLANK_INT, _BLANK_FLOAT = _blank_blocks()

@@ -100,7 +100,7 @@ def apply_commands(world: World, commands: C.Commands, rng: np.random.Generator,
                           commands.kind, kind, counts)
     order = commands.order
     if order is None:
-        order = [int(s) for s in rng.permutation(NUM_SLOTS)]
+        order = rng.permutation(NUM_SLOTS).tolist()
     body = world.body
     if present & _IN_ORDER_KINDS:
         body = world.body.copy()  # the turns below use the body angles from before these

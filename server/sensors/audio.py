@@ -207,6 +207,8 @@ class AudioModel:
     # ------------------------------------------------------------------ delivery
     def new_cycle(self, st: Any) -> None:
         """AudioSenderPlayerv8::newCycle for every v>=8 player, right after sense_body."""
+        if not (self._coach or self._self or self._players):
+            return  # nobody said anything: the usual cycle
         w = st.world
         t = int(w.time)
         slots = sorted(set(self._coach) | set(self._self) | set(self._players))

@@ -75,7 +75,7 @@ class SensorHub:
         if not due:
             return
         if len(due) > 1:
-            due = [due[int(i)] for i in st.rng.permutation(len(due))]
+            due = [due[i] for i in st.rng.permutation(len(due)).tolist()]
         texts = vision.see_messages_world(
             w, [c.slot for c in due], [c.version for c in due], st.sp, st.rng,
             visible_angles=[self.visible_angle(c) for c in due],

@@ -411,14 +411,7 @@ def _run(time: int, obs: np.ndarray, version: np.ndarray, visible_angle: np.ndar
     rates = _RATES.get(sp)
     if rates is None:
         rates = _RATES[sp] = sp.rates
-    versions = version.tolist()
-    pairs = list(zip(versions, (s // 11 for s in obs.tolist()), strict=True))
-    firsts = dict.fromkeys(pairs)  # distinct (version, side), in first-seen order
-    index = {pair: i for i, pair in enumerate(firsts)}
-    cfg = np.array([index[pair] for pair in pairs], dtype=np.int64)
-    distinct = tuple(_table_key(v, side, names, opp, goalie) for v, side in firsts)
-    tables = [_table(v, side, names, opp, goalie) for v, side in firsts]
-    pool, offsets = _pool(distinct, tables)
+    cfg, tables, pool, offsets = _configs(version.tolist(), obs.tolist(), names, opp, goalie)
     out_buf, out_len = _text_buffers(k)
     # Gaussian distances are arbitrary doubles: those messages use Python's exact %g below
     k_.see_text(
@@ -439,6 +432,31 @@ def _run(time: int, obs: np.ndarray, version: np.ndarray, visible_angle: np.ndar
         else:
             out.append(out_buf[r, :lens[r]].tobytes().decode("latin-1"))
     return out
+
+
+_CONFIGS: dict[tuple, tuple[np.ndarray, list[list[str]], np.ndarray, np.ndarray]] = {}
+
+
+def _configs(versions: list[float], slots: list[int], names: tuple[str, str],
+             opp: tuple[str, str], goalie: tuple[bool, ...]
+             ) -> tuple[np.ndarray, list[list[str]], np.ndarray, np.ndarray]:
+    """Each observer's naming configuration (index into the tables), the tables and their byte
+    pool. Kept per observers, versions and names: a match asks for the same few sets every
+    cycle, and building them was a third of a one-player see."""
+    key = (tuple(versions), tuple(slots), names, opp, goalie)
+    hit = _CONFIGS.get(key)
+    if hit is None:
+        pairs = list(zip(versions, (s // 11 for s in slots), strict=True))
+        firsts = dict.fromkeys(pairs)  # distinct (version, side), in first-seen order
+        index = {pair: i for i, pair in enumerate(firsts)}
+        cfg = np.array([index[pair] for pair in pairs], dtype=np.int64)
+        distinct = tuple(_table_key(v, side, names, opp, goalie) for v, side in firsts)
+        tables = [_table(v, side, names, opp, goalie) for v, side in firsts]
+        pool, offsets = _pool(distinct, tables)
+        if len(_CONFIGS) > 1024:
+            _CONFIGS.clear()
+        hit = _CONFIGS[key] = (cfg, tables, pool, offsets)
+    return hit
 
 
 _TEXT: dict[int, tuple[np.ndarray, np.ndarray]] = {}
