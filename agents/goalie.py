@@ -64,6 +64,7 @@ class Goalie(SoccerAgent):
             self.finished = True
         elif ann.what == "end":
             self.paused = True
+            self.hold_view()
         elif ann.what == "start":
             self.paused = False
             self.catch_wait = 0
@@ -71,8 +72,13 @@ class Goalie(SoccerAgent):
             self.wm.forget_objects()
             self.realign_view()
 
+    def on_message(self, head: str, record: object) -> None:
+        super().on_message(head, record)
+        if head == "ok" and self.paused and self.wm.synch_see:
+            self.hold_view()  # waiting for the first start (see SoccerAgent.hold_view)
+
     def act(self) -> list[str]:
-        return [] if self.paused else super().act()
+        return self.view_commands() if self.paused else super().act()
 
     def decide(self) -> str | None:
         wm = self.wm

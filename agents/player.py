@@ -31,6 +31,7 @@ class SoccerAgent(Agent):
         self.wm = WorldModel(team=team, is_goalie=goalie)
         self.errors: list[str] = []
         self._view_step = 0
+        self._view_held = False
 
     def init_message(self) -> str:
         goalie = " (goalie)" if self.wm.is_goalie else ""
@@ -83,10 +84,34 @@ class SoccerAgent(Agent):
         A synch_see player gets a normal-width ``see`` every 2nd cycle, counted from when it
         connected, so which cycles of an episode bring a ``see`` depends on connection timing.
         Switching to narrow (a see every cycle, which resets the server's count) and back to
-        normal makes the schedule start at the same cycle of every episode: runs repeat.
+        normal makes the schedule start at the same cycle of every episode. A player that held
+        its view narrow while waiting (:meth:`hold_view`) has its count reset already and goes
+        straight to normal: then the cycle it heard the start in brought a see in every run
+        too, and runs repeat (without the hold, that see came or not with the connection's
+        phase, and a seeded run once in a few parted from another there).
         """
         if self.wm.synch_see:
-            self._view_step = 1
+            self._view_step = 4 if self._view_held else 1
+            self._view_held = False
+
+    def hold_view(self) -> None:
+        """Between episodes (and before the first): a narrow view, a see every cycle whatever
+        the schedule's phase, so the episode's start finds the same see schedule in every run.
+        The commands go out through :meth:`view_commands`, also while the agent is idle."""
+        if self.wm.synch_see and not self._view_held:
+            self._view_step = 3
+            self._view_held = True
+
+    def view_commands(self) -> list[str]:
+        """The ``change_view`` this cycle's schedule handling asks for (at most one)."""
+        step = self._view_step
+        if step == 1 or step == 3:
+            self._view_step = 2 if step == 1 else 0
+            return ["(change_view narrow)"]
+        if step == 2 or step == 4:
+            self._view_step = 0
+            return ["(change_view normal)"]
+        return []
 
     def act(self) -> list[str]:
         cmds = []
@@ -98,10 +123,5 @@ class SoccerAgent(Agent):
             neck = neck_to_ball(self.wm) if point is None else neck_towards(self.wm, point)
             if neck:
                 cmds.append(neck)
-        if self._view_step == 1:
-            cmds.append("(change_view narrow)")
-            self._view_step = 2
-        elif self._view_step == 2:
-            cmds.append("(change_view normal)")
-            self._view_step = 0
+        cmds += self.view_commands()
         return cmds

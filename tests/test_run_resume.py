@@ -27,7 +27,10 @@ from coach.experiments import passing
 from tests.agents_harness import RCSS, needs_server
 from tests.runproc import Runner, needs_proc
 
-SEED, TOTAL, EVERY = 5, 6, 3
+# Resumed from episode 3, the run plays two more segments: the case that once parted from the
+# unbroken run (the see at an episode's first cycle came or not with the connection's phase;
+# SoccerAgent.hold_view now makes it come in every run).
+SEED, TOTAL, EVERY = 5, 9, 3
 
 
 def _train(out: Path, *extra: str) -> int:

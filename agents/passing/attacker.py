@@ -260,6 +260,7 @@ class PassingAttacker(SoccerAgent):
                 state = states.task2_state(self.wm)
         learner.end_episode(final, terminal, role, state)
         self.active = False
+        self.hold_view()  # see SoccerAgent.hold_view: the next start then repeats
         self.episodes_done += 1
         every = self.cfg.snapshot_every
         if every and self.episodes_done % every == 0 and self.cfg.out is not None \
@@ -342,10 +343,16 @@ class PassingAttacker(SoccerAgent):
         self._log_decision(f"t{task}", 0, state, name)
         self.skill, self.skill_role = self._make(name), (WITH_BALL if task == 2 else WITHOUT_BALL)
 
+    def on_message(self, head: str, record: object) -> None:
+        super().on_message(head, record)
+        if head == "ok" and not self.active and self.wm.synch_see:
+            self.hold_view()  # waiting for the first start (see SoccerAgent.hold_view)
+
     def act(self) -> list[str]:
-        # nothing at all between episodes (not even the neck): no command of a finished episode
-        # may act on the next one, and nothing done before the first start carries into it
-        return super().act() if self.active else []
+        # nothing between episodes but the view's hold (not even the neck): no command of a
+        # finished episode may act on the next one, and nothing done before the first start
+        # carries into it
+        return super().act() if self.active else self.view_commands()
 
     def decide(self) -> str | None:
         if not self.active or self.ann is None:
