@@ -119,8 +119,11 @@ def test_say_and_hear_over_udp() -> None:
                 pump(clients, 0.05)
             pump(clients, 0.3)
             a.send("(say hello)")
+            # a's own copy too: it can sit behind other datagrams on a's socket (the pump reads
+            # one per socket per pass) when the others already have theirs
             pump(clients, 5.0, lambda: any('"hello"' in m for m in b.got)
-                 and any("hello" in m for m in c.got) and any("hello" in m for m in trainer.got))
+                 and any("hello" in m for m in c.got) and any("hello" in m for m in trainer.got)
+                 and any("hello" in m for m in a.got))
         finally:
             for cl in clients:
                 cl.close()
