@@ -21,9 +21,11 @@ import contextlib
 import logging
 import math
 import os
+import select
 import signal
 import socket as _stdsocket
 import threading
+import time
 from dataclasses import dataclass
 
 import trio
@@ -55,15 +57,23 @@ class ClientStopped(Exception):
 class Connection:
     """A UDP socket bound to an ephemeral local port, talking to one server endpoint."""
 
-    def __init__(self, host: str, port: int) -> None:
+    #: own_thread: block in the OS for at most BLOCK_S at a time, yield to trio every YIELD_S
+    BLOCK_S = 0.05
+    YIELD_S = 0.02
+
+    def __init__(self, host: str, port: int, own_thread: bool = False) -> None:
         self.host = host
         self.port = port
+        self.own_thread = own_thread
+        self._yielded = time.monotonic()
         self.peer: tuple[str, int] | None = None
         # One non-blocking OS socket seen two ways: trio's wrapper for the init handshake, and
         # the socket itself for the per-cycle traffic (see :meth:`recv`).
         self._raw = _stdsocket.socket(_stdsocket.AF_INET, _stdsocket.SOCK_DGRAM)
         self._raw.setblocking(False)
         self.sock = trio.socket.from_stdlib_socket(self._raw)
+        self._poll = select.poll()
+        self._poll.register(self._raw.fileno(), select.POLLIN)
         self.sent = 0
         self.received = 0
         # ROLESOCCER_CLIENT_TRACE=DIR writes every datagram this client receives and sends to
@@ -125,6 +135,12 @@ class Connection:
             try:
                 data = raw.recv(MAX_DATAGRAM + 64)
             except BlockingIOError:
+                if self.own_thread:
+                    if await self._block(timeout):
+                        continue
+                    raise ClientError(
+                        f"the soccer server at {self.host}:{self.port} sent nothing for "
+                        f"{timeout:.1f} s") from None
                 with trio.move_on_after(timeout):
                     await trio.lowlevel.wait_readable(raw)
                     continue
@@ -140,6 +156,28 @@ class Connection:
             if self.trace is not None:
                 self.trace.write(text + "\n")
             return text
+
+    async def _block(self, timeout: float) -> bool:
+        """Wait for a datagram blocking in the OS, not in trio; False after ``timeout`` s.
+
+        Why: in a client process the connection is all there is to wait for (the stop
+        watcher needs trio only now and then), and a trio wait per cycle (cancel scope,
+        epoll registration, a scheduler pass) was a quarter of an attacker's CPU. Trio gets
+        the thread every ``YIELD_S`` and after each ``BLOCK_S`` of silence, so a stop request
+        is seen within 50 ms. Only for a connection that has its thread to itself
+        (``own_thread``): several agents driven from one trio run must wait through trio.
+        """
+        end = time.monotonic() + timeout
+        while True:
+            left = end - time.monotonic()
+            if left <= 0:
+                return False
+            ready = self._poll.poll(max(1, int(min(left, self.BLOCK_S) * 1000)))
+            if not ready or time.monotonic() - self._yielded >= self.YIELD_S:
+                await trio.lowlevel.checkpoint()
+                self._yielded = time.monotonic()
+            if ready:
+                return True
 
     def close(self) -> None:
         self.sock.close()
@@ -206,7 +244,8 @@ class Agent:
 async def run_agent(agent: Agent, host: str, port: int, *, timeout: float = 10.0,
                     init_attempts: int = 10, init_wait: float = 0.5,
                     ready_file: str | None = None, after_file: str | None = None,
-                    parent_pid: int | None = None, stop_signals: bool = False) -> ClientStats:
+                    parent_pid: int | None = None, stop_signals: bool = False,
+                    own_thread: bool = False) -> ClientStats:
     """Connect ``agent`` to the server and drive it until it finishes.
 
     Raises :class:`ClientError` (after ``agent.on_close``) if the server cannot be reached or
@@ -218,8 +257,11 @@ async def run_agent(agent: Agent, host: str, port: int, *, timeout: float = 10.0
     ``stop_signals`` (a client process, from the main thread): SIGTERM and SIGHUP stop the run
     as SIGINT does. ``parent_pid``: stop when that process is no longer this one's parent (the
     runner died). Either way ``agent.on_close`` runs, then :class:`ClientStopped` is raised.
+    ``own_thread``: this run drives one agent and nothing else (a client process), so the
+    connection may wait blocking in the OS (see :meth:`Connection._block`).
     """
-    drive = (agent, host, port, timeout, init_attempts, init_wait, ready_file, after_file)
+    drive = (agent, host, port, timeout, init_attempts, init_wait, ready_file, after_file,
+             own_thread)
     if not (stop_signals or parent_pid):
         return await _drive(*drive)
     stopped: list[ClientStopped] = []
@@ -264,8 +306,8 @@ async def _watch_stop(scope: trio.CancelScope, stopped: list[ClientStopped], sig
 
 async def _drive(agent: Agent, host: str, port: int, timeout: float, init_attempts: int,
                  init_wait: float, ready_file: str | None,
-                 after_file: str | None) -> ClientStats:
-    conn = Connection(host, port)
+                 after_file: str | None, own_thread: bool = False) -> ClientStats:
+    conn = Connection(host, port, own_thread)
     stats = ClientStats()
     reason = "finished"
     try:
@@ -355,4 +397,4 @@ def connection_options(args: argparse.Namespace) -> dict:
     wait = 0.25
     return {"init_attempts": max(1, int(args.connect_wait / wait)), "init_wait": wait,
             "ready_file": args.ready_file, "after_file": args.after,
-            "parent_pid": args.parent_pid, "stop_signals": True}
+            "parent_pid": args.parent_pid, "stop_signals": True, "own_thread": True}
