@@ -33,6 +33,12 @@ MAX_CYCLES_MISSED = 20
 # a time, and yields to trio (signals) when YIELD_S have passed since it last did
 BLOCK_S = 0.05
 YIELD_S = 0.02
+# synch mode queues a cycle's sends (Poller.flush) while at most this many players play: with a
+# few clients one wake-up a cycle saves more than it costs; with a full match, datagrams sent as
+# they are made let the clients work on the other core while the server builds the rest, and
+# their (done)s then come in fewer wake-ups (measured side by side: 1 player +15 %, 6 the
+# same, 22 -6 % cycles per CPU second when queued)
+DEFER_MAX_PLAYERS = 11
 
 
 def _run(stadium: Stadium, phase: Any) -> None:
@@ -189,9 +195,13 @@ async def run_synch(stadium: Stadium, max_cycles: int | None = None, *,
     lcmt = 0.0
     state: dict[str, float] = {"missed": 0, "yielded": trio.current_time(),
                                "own_thread": own_thread}
-    stadium.poller.defer = True  # see Poller.flush: sent at the next read or wait
+    poller = stadium.poller
     try:
         while stadium.alive:
+            defer = len(stadium.players) <= DEFER_MAX_PLAYERS
+            if defer != poller.defer:
+                poller.flush()
+                poller.defer = defer  # see Poller.flush: sent at the next read or wait
             lcmt = s.next_tick(lcmt, s.sim * (s.c_synch - 1) + float(sp.synch_offset))
             s.phases(stadium, lcmt)
             if max_cycles is not None and s.steps >= max_cycles:
@@ -206,8 +216,8 @@ async def run_synch(stadium: Stadium, max_cycles: int | None = None, *,
                 s.c_synch = 1
                 s.c_synch_see = 1
     finally:
-        stadium.poller.defer = False
-        stadium.poller.flush()
+        poller.defer = False
+        poller.flush()
 
 
 async def run_realtime(stadium: Stadium, max_cycles: int | None = None) -> None:
