@@ -15,6 +15,8 @@ SECTIONS = [
     ("server throughput (synch mode, v15 clients in another process)", "bench.server_bench"),
     ("cost of a synch cycle by players and monitors (RCSSSERVER=path: rcssserver beside)",
      "bench.cycle_cost_bench"),
+    ("start: launch to a v19 player's first sense_body (RCSSSERVER=path: beside)",
+     "bench.start_bench"),
     ("physics step", "bench.physics_bench"),
     ("sensors (see + sense_body for 22 players)", "bench.sensors_bench"),
     ("carry-track learning", "bench.carrytrack_bench"),

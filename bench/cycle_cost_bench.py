@@ -70,6 +70,13 @@ class _Monitors:
 
 def measure(command: list[str], players: int, monitors: int, seconds: float = SECONDS) -> float:
     """Cycles per server-CPU second of one configuration."""
+    return measure_full(command, players, monitors, seconds)["cycles_per_server_cpu_s"]
+
+
+def measure_full(command: list[str], players: int, monitors: int, seconds: float = SECONDS
+                 ) -> dict[str, float]:
+    """One configuration: cycles per wall second (player 1's sense_body clock) and per
+    server-CPU second."""
     port, coach, olcoach = free_udp_ports(3)
     workdir = tempfile.mkdtemp(prefix="rolesoccer-bench-")
     proc = subprocess.Popen([*command, f"server::port={port}", f"server::coach_port={coach}",
@@ -102,7 +109,8 @@ def measure(command: list[str], players: int, monitors: int, seconds: float = SE
         shutil.rmtree(workdir, ignore_errors=True)
     # the server's CPU over the client's whole run, scaled to the cycles it counted
     cycles_whole_run = max(res["cycles"], 1) * wall / res["wall_s"]
-    return cycles_whole_run / cpu if cpu > 0 else float("inf")
+    return {"cycles_per_s": max(res["cycles"], 1) / res["wall_s"],
+            "cycles_per_server_cpu_s": cycles_whole_run / cpu if cpu > 0 else float("inf")}
 
 
 def ours() -> list[str]:

@@ -1,7 +1,9 @@
 """Server throughput in synch mode with 1, 6 and 22 v15 clients (another process).
 
-Prints cycles per wall second and server CPU seconds per 1,000 cycles, beside rcssserver 19's
-figures measured the same way (tests/data/rcss19/rcss_throughput.json).
+Prints cycles per wall second and server CPU seconds per 1,000 cycles. With
+``RCSSSERVER=/path/to/rcssserver``, rcssserver's are measured in the same run and printed
+beside as ratios; without it, its stored figures (tests/data/rcss19/rcss_throughput.json,
+measured the same way on a quiet 2-core machine).
 """
 
 from __future__ import annotations
@@ -52,13 +54,32 @@ def measure(k: int, seconds: float = 5.0) -> dict:
 
 
 def run(seconds: float = 5.0) -> dict:
-    out = {}
+    """Ours; with ``RCSSSERVER=/path/to/rcssserver`` rcssserver measured right after each of
+    ours the same way (logs off, bench.cycle_cost_bench), with the ratios (above 1: ours is
+    faster or cheaper). Without it, the stored quiet-machine reference is printed beside."""
+    import os
+
+    from bench.cycle_cost_bench import measure_full, ours
+
+    rcss = os.environ.get("RCSSSERVER")
+    out: dict[str, object] = {}
     for k in (1, 6, 22):
         r = measure(k, seconds)
         out[f"server_synch_{k}_clients_cycles_per_s"] = round(r["cycles_per_s"], 1)
         out[f"server_synch_{k}_clients_cpu_s_per_1000_cycles"] = round(
             r["server_cpu_s_per_1000_cycles"], 3)
-        out[f"rcssserver_synch_{k}_clients_cycles_per_s"] = RCSS[k][0]
+        if not rcss:
+            out[f"rcssserver_synch_{k}_clients_cycles_per_s (stored reference)"] = RCSS[k][0]
+            continue
+        a = measure_full(ours(), k, 0, seconds)
+        b = measure_full([rcss], k, 0, seconds)
+        out[f"rcssserver_synch_{k}_clients_cycles_per_s"] = round(b["cycles_per_s"], 1)
+        out[f"rcssserver_synch_{k}_clients_cpu_s_per_1000_cycles"] = round(
+            1000.0 / b["cycles_per_server_cpu_s"], 3)
+        out[f"ratio_synch_{k}_clients_cycles_per_s (same method, logs off)"] = round(
+            a["cycles_per_s"] / b["cycles_per_s"], 2)
+        out[f"ratio_synch_{k}_clients_cycles_per_server_cpu_s"] = round(
+            a["cycles_per_server_cpu_s"] / b["cycles_per_server_cpu_s"], 2)
     return out
 
 
