@@ -310,10 +310,56 @@ def parse_player_commands(text: str) -> tuple[tuple[Command, ...], bool]:
     ``_CACHED_LEN`` characters) in bytes, so a flood of distinct or inflated 64 KB texts only
     costs parsing time, not memory.
     """
-    return _parse_cached(text) if len(text) <= _CACHED_LEN else _parse(text)
+    if len(text) > _CACHED_LEN:
+        return _parse(text)
+    hit = _fast(text)
+    return hit if hit is not None else _parse_cached(text)
 
 
 _CACHED_LEN = 512
+
+# The fast path: a datagram made only of the common commands in their plain spelling (single
+# spaces, numbers that are unambiguously INT or REAL tokens followed by a space or ")"), read by
+# one regular expression. Why: a learning client's turns and neck turns carry fresh floats every
+# cycle, so its datagrams miss the cache, and the token-by-token lexer (every rule tried at every
+# position, as flex's longest match) cost 25-50 µs a datagram. Anything else (another command,
+# other spacing, an exponent, a syntax error) goes the full way, so the results are the same
+# (tests/test_server_player_parser_fast.py compares the two on generated datagrams).
+_NUM = r"([+\-]?(?:[0-9]{1,9}|[0-9]*\.[0-9]+))"
+_FAST_CMD = re.compile(
+    r"\((?:(dash|kick|move|change_focus|long_kick) " + _NUM + " " + _NUM
+    + r"|(dash|turn|turn_neck|catch) " + _NUM
+    + r"|(done|sense_body|score|bye|synch_see|gaussian_see)"
+    + r"|change_view (narrow|normal|wide)(?: (low|high))?)\)")
+
+
+def _number(s: str) -> float:
+    # as the lexer and Reader.num: an INT token through atoi (at most 9 digits here: no wrap),
+    # then float; a REAL through atof ("-0" is 0.0, "-0.0" is -0.0)
+    return float(s) if "." in s else float(int(s))
+
+
+def _fast(text: str) -> tuple[tuple[Command, ...], bool] | None:
+    out = []
+    pos, n = 0, len(text)
+    match = _FAST_CMD.match
+    while pos < n:
+        m = match(text, pos)
+        if m is None:
+            return None
+        two, a, b, one, v, bare, width, quality = m.groups()
+        if two is not None:
+            out.append(Command(two, (_number(a), _number(b))))
+        elif one is not None:
+            out.append(Command(one, (_number(v),)))
+        elif bare is not None:
+            out.append(Command(bare, ()))
+        else:
+            out.append(Command("change_view", (width, quality) if quality else (width,)))
+        pos = m.end()
+    if not out:
+        return None
+    return tuple(out), False
 
 
 @lru_cache(maxsize=4096)
