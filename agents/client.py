@@ -57,9 +57,11 @@ class ClientStopped(Exception):
 class Connection:
     """A UDP socket bound to an ephemeral local port, talking to one server endpoint."""
 
-    #: own_thread: block in the OS for at most BLOCK_S at a time, yield to trio every YIELD_S
-    BLOCK_S = 0.05
-    YIELD_S = 0.02
+    #: own_thread: block in the OS for at most BLOCK_S at a time, yield to trio every YIELD_S.
+    #: Short slices: a signal waits in trio's queue until the next yield, and one still queued
+    #: when the run ends is re-raised with the default action (no tables written).
+    BLOCK_S = 0.01
+    YIELD_S = 0.01
 
     def __init__(self, host: str, port: int, own_thread: bool = False) -> None:
         self.host = host
@@ -164,7 +166,7 @@ class Connection:
         watcher needs trio only now and then), and a trio wait per cycle (cancel scope,
         epoll registration, a scheduler pass) was a quarter of an attacker's CPU. Trio gets
         the thread every ``YIELD_S`` and after each ``BLOCK_S`` of silence, so a stop request
-        is seen within 50 ms. Only for a connection that has its thread to itself
+        is seen within 10 ms. Only for a connection that has its thread to itself
         (``own_thread``): several agents driven from one trio run must wait through trio.
         """
         end = time.monotonic() + timeout
@@ -265,11 +267,11 @@ async def run_agent(agent: Agent, host: str, port: int, *, timeout: float = 10.0
     if not (stop_signals or parent_pid):
         return await _drive(*drive)
     stopped: list[ClientStopped] = []
+    signals = stop_signals and threading.current_thread() is threading.main_thread()
+    previous = {n: signal.getsignal(n) for n in _STOP_SIGNALS} if signals else {}
     try:
         async with trio.open_nursery() as nursery:
-            nursery.start_soon(_watch_stop, nursery.cancel_scope, stopped,
-                               stop_signals and threading.current_thread() is threading.main_thread(),
-                               parent_pid)
+            nursery.start_soon(_watch_stop, nursery.cancel_scope, stopped, signals, parent_pid)
             try:
                 stats = await _drive(*drive)
             finally:
@@ -278,9 +280,15 @@ async def run_agent(agent: Agent, host: str, port: int, *, timeout: float = 10.0
         if len(group.exceptions) == 1:
             raise group.exceptions[0] from None
         raise
+    finally:
+        for n, h in previous.items():
+            signal.signal(n, h)
     if stopped:
         raise stopped[0]
     return stats
+
+
+_STOP_SIGNALS = (signal.SIGTERM, signal.SIGHUP)
 
 
 async def _watch_stop(scope: trio.CancelScope, stopped: list[ClientStopped], signals: bool,
@@ -291,8 +299,20 @@ async def _watch_stop(scope: trio.CancelScope, stopped: list[ClientStopped], sig
         stopped.append(ClientStopped(why, status))
         scope.cancel()
 
-    with (trio.open_signal_receiver(signal.SIGTERM, signal.SIGHUP) if signals
+    if signals:
+        # Trio re-raises, with the handlers it found, any signal still unread when its
+        # receiver closes. Found here: the runner SIGKILLed, its children get SIGTERM and see
+        # their parent gone in the same instant; the parent check won, the receiver closed,
+        # and the re-raised SIGTERM killed the process before it wrote its tables. So the
+        # handlers the receiver finds (and puts back) ignore these signals, and the switch is
+        # made with them blocked, so none is lost in between; run_agent restores the old ones.
+        blocked = signal.pthread_sigmask(signal.SIG_BLOCK, _STOP_SIGNALS)
+        for n in _STOP_SIGNALS:
+            signal.signal(n, signal.SIG_IGN)
+    with (trio.open_signal_receiver(*_STOP_SIGNALS) if signals
           else contextlib.nullcontext()) as received:
+        if signals:
+            signal.pthread_sigmask(signal.SIG_SETMASK, blocked)
         it = received.__aiter__() if received is not None else None
         while True:
             with trio.move_on_after(0.25 if parent_pid else math.inf):
@@ -301,6 +321,13 @@ async def _watch_stop(scope: trio.CancelScope, stopped: list[ClientStopped], sig
                 signum = await it.__anext__()
                 return stop(f"stopped by {signal.Signals(signum).name}", 128 + int(signum))
             if parent_pid and os.getppid() != parent_pid:
+                if it is not None:
+                    # a runner that died sends its children SIGTERM as it goes
+                    # (PR_SET_PDEATHSIG): the signal may be on its way; it says more
+                    with trio.move_on_after(0.1):
+                        signum = await it.__anext__()
+                        return stop(f"stopped by {signal.Signals(signum).name}",
+                                    128 + int(signum))
                 return stop("the process that started this one is gone", 128 + signal.SIGHUP)
 
 
