@@ -17,9 +17,9 @@ the machine is (a 5 ms budget on a loaded machine took a coach's init before the
 team's first player that had arrived earlier, and the coach was refused).
 
 Sends are plain non-blocking ``sendto``: a full socket buffer or a vanished peer never blocks the
-cycle; the datagram is dropped and counted, as a UDP server must. In synch mode the timer sets
-``defer``: sends are queued and go out, in the order they were made, at the next read or wait
-(:meth:`Poller.flush`). Nothing is read between a synch step and its think phase, so no client
+cycle; the datagram is dropped and counted, as a UDP server must. In synch mode, while at most
+``server.timer.DEFER_MAX_PLAYERS`` players play, the timer sets ``defer``: sends are queued
+and go out, in the order they were made, at the next read or wait (:meth:`Poller.flush`). Nothing is read between a synch step and its think phase, so no client
 can tell, except that a cycle's sense_body, see and think reach it back to back: it wakes once
 a cycle instead of once a datagram, and so does the server's CPU (a wake-up of a client on
 loopback is paid inside the sender's ``sendto``).
@@ -134,12 +134,12 @@ class Poller:
         if self._queue:
             queue, self._queue = self._queue, []
             for sock, data, addr in queue:
+                if sock.fileno() < 0:  # closed while its datagram was queued: it has gone
+                    self.stats.send_failed += 1
+                    continue
                 self._send_now(sock, data, addr)
 
     def _send_now(self, sock: socket.socket, data: bytes, addr: Addr) -> None:
-        if sock.fileno() < 0:  # closed while its datagram was queued: the client has gone
-            self.stats.send_failed += 1
-            return
         try:
             sock.sendto(data, addr)
             self.stats.sent += 1
