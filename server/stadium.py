@@ -119,6 +119,7 @@ class Stadium:
         self.world = new_world(sp, self.player_types)
         physics.init_weather(self.world, sp, self.rng)
         self.commands = Commands.blank()
+        self._spare_commands: Commands | None = None
         self.poller = Poller(on_error=self._handler_error)
         self._commands_applied = False
         self.alive = True
@@ -792,11 +793,14 @@ class Stadium:
         """Stadium::step: execute the think phase's commands and advance the world."""
         cmds = self.commands
         applied = self._commands_applied
-        self.commands = Commands.blank()
+        spare = self._spare_commands
+        self.commands = Commands.blank() if spare is None else spare.reset()
+        self._spare_commands = None
         self._commands_applied = False
         self.online_coaches.new_step()
         physics.step(self.world, cmds, self.rng, self.pparams, referee=self.referee,
                      commands_applied=applied)
+        self._spare_commands = cmds  # blanked and reused at the next step (Commands.reset)
         w = self.world
         game = int(self.sp.nr_normal_halfs) * half_time_cycles(self.sp)
         if w.stoppage_time == 0 and w.time > 0 and game > 0 and w.time % game == 0:

@@ -546,9 +546,8 @@ def _noise_wind_move(active, ptype, pos, vel, accel, maxrnd, u_r, u_a, u_w, nois
 def inc_ball(world: World, params: PhysicsParams, rng: np.random.Generator) -> None:
     """``MPObject::_inc`` for the ball, on Python floats (one object: numpy's per-call cost dominates)."""
     sp = params.sp
-    bx, by = float(world.ball_pos[0]), float(world.ball_pos[1])
-    vx, vy = float(world.ball_vel[0]), float(world.ball_vel[1])
-    ax, ay = float(world.ball_accel[0]), float(world.ball_accel[1])
+    b, v, a = world.ball_pos.tolist(), world.ball_vel.tolist(), world.ball_accel.tolist()
+    bx, by, vx, vy, ax, ay = float(b[0]), float(b[1]), float(v[0]), float(v[1]), float(a[0]), float(a[1])
     if ax or ay:
         max_a = float(sp.ball_accel_max)
         r = math.sqrt(ax * ax + ay * ay)
@@ -571,12 +570,10 @@ def inc_ball(world: World, params: PhysicsParams, rng: np.random.Generator) -> N
         k = float(sp.ball_weight) * WIND_WEIGHT
         vx += sp_ * (float(world.wind_vector[0]) + float(jx)) / k
         vy += sp_ * (float(world.wind_vector[1]) + float(jy)) / k
-    pos = np.array([[bx, by]])
-    vel = np.array([[vx, vy]])
     size = float(sp.ball_size)
-    gw = float(sp.goal_width)
     if abs(abs(bx) - _POST_X) <= 0.06 + size + math.sqrt(vx * vx + vy * vy) + 1e-6:
-        pos, vel, _ = _posts(pos, vel, np.array([size]), gw, rng)
+        pos, vel, _ = _posts(np.array([[bx, by]]), np.array([[vx, vy]]), np.array([size]),
+                             float(sp.goal_width), rng)
         vx, vy = float(vel[0, 0]), float(vel[0, 1])
         world.ball_pos = pos[0].copy()
     else:

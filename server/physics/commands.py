@@ -184,15 +184,33 @@ class Commands:
         c = cls.__new__(cls)
         i = _BLANK_INT.copy()
         f = _BLANK_FLOAT.copy()
-        (c.kind, c.view_width, c.view_quality, c.say, c.point, c.attention) = i[:6]
-        c.leg_kind = i[6:8]
-        (c.arg1, c.arg2, c.turn_neck_moment, c.point_dist, c.point_dir, c.focus_moment_dist,
-         c.focus_moment_dir) = f[:7]
-        c.leg_power = f[7:9]
-        c.leg_dir = f[9:11]
-        c.foul = np.zeros(NUM_SLOTS, dtype=bool)
-        c.order = None
+        foul = np.zeros(NUM_SLOTS, dtype=bool)
+        c._blocks = (i, f, foul)
+        c._views = (*i[:6], i[6:8], *f[:7], f[7:9], f[9:11], foul)
+        c._bind()
         return c
+
+    def _bind(self) -> None:
+        (self.kind, self.view_width, self.view_quality, self.say, self.point, self.attention,
+         self.leg_kind, self.arg1, self.arg2, self.turn_neck_moment, self.point_dist,
+         self.point_dir, self.focus_moment_dist, self.focus_moment_dir, self.leg_power,
+         self.leg_dir, self.foul) = self._views
+        self.order = None
+
+    def reset(self) -> Commands:
+        """This object blanked again in place (as :meth:`blank` builds a new one), or a new
+        blank one if it was not built by :meth:`blank`. Why: the stadium alternates two
+        objects, and refilling three blocks costs less than allocating and slicing them
+        afresh every cycle."""
+        blocks = getattr(self, "_blocks", None)
+        if blocks is None:
+            return Commands.blank()
+        i, f, foul = blocks
+        i[:] = _BLANK_INT
+        f[:] = _BLANK_FLOAT
+        foul[:] = False
+        self._bind()  # a field a caller reassigned is a row of the blocks again
+        return self
 
     @classmethod
     def from_dict(cls, per_slot: Mapping[int, Iterable[tuple]],

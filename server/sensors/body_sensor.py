@@ -263,6 +263,22 @@ def _pool(versions: tuple[float, ...]) -> tuple[np.ndarray, np.ndarray]:
     return hit
 
 
+_RENDER_KEYS: dict[tuple, tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]] = {}
+
+
+def _render_key(key: tuple) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The slot and template arrays for one set of receivers and versions, kept: the same set
+    comes back every cycle, and building them was most of the Python around the kernel."""
+    slots, vers = key
+    distinct = tuple(dict.fromkeys(vers))
+    pool, off = _pool(distinct)
+    tpl = np.array([distinct.index(v) for v in vers], dtype=np.int64)
+    if len(_RENDER_KEYS) > 1024:
+        _RENDER_KEYS.clear()
+    hit = _RENDER_KEYS[key] = (np.array(slots, dtype=np.int64), tpl, pool, off)
+    return hit
+
+
 def sense_body_messages(
     world: object, slots: list[int] | tuple[int, ...], versions: list[float] | float, sp: object = None
 ) -> list[str]:
@@ -272,12 +288,14 @@ def sense_body_messages(
         return []
     w = world
     if isinstance(versions, (int, float)):
-        vers = [float(versions)] * n
+        vers = (float(versions),) * n
     else:
-        vers = [float(v) for v in versions]
-    distinct = tuple(dict.fromkeys(vers))
-    pool, off = _pool(distinct)
-    tpl = np.array([distinct.index(v) for v in vers], dtype=np.int64)
+        vers = tuple(float(v) for v in versions)
+    key = (tuple(int(s) for s in slots), vers)
+    hit = _RENDER_KEYS.get(key)
+    if hit is None:
+        hit = _render_key(key)
+    slot_arr, tpl, pool, off = hit
     out = _OUT.get(n)
     if out is None:
         out = _OUT[n] = (np.zeros((n, 1024), dtype=np.uint8), np.zeros(n, dtype=np.int64))
@@ -285,7 +303,7 @@ def sense_body_messages(
     ban = int(getattr(sp, "point_to_ban", 5)) if sp is not None else 5
     duration = int(getattr(sp, "point_to_duration", 20)) if sp is not None else 20
     sense_body_render(
-        np.asarray(slots, dtype=np.int64), tpl, pool, off, int(w.time),
+        slot_arr, tpl, pool, off, int(w.time),
         w.stamina, w.effort, w.capacity, w.vel, w.pos, w.body, w.neck, w.view_width,
         w.view_quality, w.kick_count, w.dash_count, w.turn_count, w.say_count, w.turn_neck_count,
         w.catch_count, w.move_count, w.change_view_count, w.change_focus_count, w.arm_timer,

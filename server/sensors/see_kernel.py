@@ -475,3 +475,39 @@ def see_text(
               lm_version, qstep, qstep_l, rate, frate, max_obs, visible_distance, seed, feat,
               tids, vals, n_items, n_vals)
     render(time, cfg, pool, offsets, tids, vals, n_items, n_vals, gaussian, out, out_len)
+
+
+@njit(cache=True)
+def see_text_world(
+    obs, version, half, view_quality, gaussian, focus_dist, focus_dir,
+    pos, vel, body_deg, neck_deg, active, ball_pos, ball_vel,
+    arm_timer, point_duration, point_target, tackle_cycles, kick_cycles, order,
+    lm_xy, lm_version, qstep, qstep_l, rate, frate, max_obs, visible_distance, seed, feat,
+    tids, vals, n_items, n_vals, time, cfg, pool, offsets, out, out_len,
+):
+    """:func:`see_text` on the world's own per-slot arrays: the observers' view quality and
+    focus, and every player's pointing, tackling and kicked flags, are read here rather than
+    gathered and compared by numpy in the caller (a dozen small array operations a call, which
+    in the server's cycle cost more than the rendering)."""
+    k = obs.shape[0]
+    n_pl = pos.shape[0]
+    high = np.empty(k, dtype=np.bool_)
+    fdist = np.empty(k)
+    fdir = np.empty(k)
+    for r in range(k):
+        o = obs[r]
+        high[r] = view_quality[o] != 0
+        fdist[r] = focus_dist[o]
+        fdir[r] = focus_dir[o]
+    pointing = np.empty(n_pl, dtype=np.bool_)
+    tackling = np.empty(n_pl, dtype=np.bool_)
+    kicked = np.empty(n_pl, dtype=np.bool_)
+    for j in range(n_pl):
+        pointing[j] = arm_timer[j] < point_duration
+        tackling[j] = tackle_cycles[j] > 0
+        kicked[j] = kick_cycles[j] >= 0  # rcssserver's Player::kicked()
+    see_items(obs, version, half, high, gaussian, fdist, fdir, pos, vel, body_deg, neck_deg,
+              active, ball_pos, ball_vel, pointing, point_target, tackling, kicked, order, lm_xy,
+              lm_version, qstep, qstep_l, rate, frate, max_obs, visible_distance, seed, feat,
+              tids, vals, n_items, n_vals)
+    render(time, cfg, pool, offsets, tids, vals, n_items, n_vals, gaussian, out, out_len)

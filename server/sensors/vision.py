@@ -16,6 +16,7 @@ features) with C printf %g semantics. Python only decodes the finished messages.
 from __future__ import annotations
 
 import math
+import operator
 import re
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -172,8 +173,13 @@ class SeeParams:
             return _DEFAULT_PARAMS
         if isinstance(sp, SeeParams):
             return sp
-        get = sp.get if isinstance(sp, dict) else (lambda n: getattr(sp, n, None))
-        raw = tuple(get(name) for name in _SEE_PARAM_NAMES)
+        if isinstance(sp, dict):
+            raw = tuple(sp.get(name) for name in _SEE_PARAM_NAMES)
+        else:
+            try:
+                raw = _GET_SEE_PARAMS(sp)  # one C call for all eight (the server's case)
+            except AttributeError:
+                raw = tuple(getattr(sp, name, None) for name in _SEE_PARAM_NAMES)
         hit = _SEE_PARAMS_CACHE.get(raw)
         if hit is None:
             kw = {n: float(v) for n, v in zip(_SEE_PARAM_NAMES, raw, strict=True) if v is not None}
@@ -188,6 +194,7 @@ class SeeParams:
 
 
 _SEE_PARAM_NAMES = tuple(SeeParams.__dataclass_fields__)
+_GET_SEE_PARAMS = operator.attrgetter(*_SEE_PARAM_NAMES)
 _SEE_PARAMS_CACHE: dict[tuple, SeeParams] = {}
 _DEFAULT_PARAMS = SeeParams()
 _RATES: dict[SeeParams, tuple[np.ndarray, np.ndarray]] = {}
@@ -421,17 +428,8 @@ def _run(time: int, obs: np.ndarray, version: np.ndarray, visible_angle: np.ndar
         rates[0], rates[1], _MAX_OBS, sp.visible_distance, seed, FEATURE_VERSIONS,
         tids, vals, n_items, n_vals, int(time), cfg, pool, offsets, out_buf, out_len,
     )
-    out = []
-    lens = out_len.tolist()
-    for r in range(k):
-        if gaussian[r]:
-            table = tables[cfg[r]]
-            t = "".join(map(table.__getitem__, tids[r, :n_items[r]].tolist()))
-            vs = tuple(v if math.isfinite(v) else _CDouble(v) for v in vals[r, :n_vals[r]].tolist())
-            out.append(f"(see {int(time)}" + (t % vs) + ")")
-        else:
-            out.append(out_buf[r, :lens[r]].tobytes().decode("latin-1"))
-    return out
+    return _texts(int(time), k, gaussian.tolist(), tables, cfg, tids, vals, n_items, n_vals,
+                  out_buf, out_len)
 
 
 _CONFIGS: dict[tuple, tuple[np.ndarray, list[list[str]], np.ndarray, np.ndarray]] = {}
@@ -540,27 +538,104 @@ def see_messages_world(
     synch_see. ``order``: the players' send order (rcssserver: connection order; default slots).
     """
     w = world
-    s = np.atleast_1d(np.asarray(slots, dtype=np.int64))
-    if s.size == 0:
+    slot_t = _ints(slots)
+    n = len(slot_t)
+    if n == 0:
         return []
     params = SeeParams.from_server_params(sp)
-    n = s.size
     if visible_angles is None:
+        s = np.array(slot_t, dtype=np.int64)
         synch = getattr(w, "synch_see", _FALSE)
         va = _visible_angle_rad(w.view_width[s], synch[s], params.visible_angle) * k_.RAD2DEG
+        va_t = tuple(va.tolist())
     else:
-        va = _per_observer(visible_angles, n, np.float64)
-    ver = _per_observer(versions, n, np.float64)
-    gs = _per_observer(gaussian, n, np.bool_)
+        va_t = _floats(visible_angles, n)
     duration = int(getattr(sp, "point_to_duration", 20)) if sp is not None else 20
     names, opp = _world_names(w, sp)
-    return _run(
-        w.time, s, ver, va, w.view_quality[s] != 0, gs, _f64(w.focus_dist[s]), _f64(w.focus_dir[s]),
-        w.pos, w.vel, w.body, w.neck, w.active, w.ball_pos, w.ball_vel, w.arm_timer < duration,
-        w.arm_dest, w.tackle_cycles > 0, w.kick_cycles >= 0,
+    key = (slot_t, _floats(versions, n), va_t, _bools(gaussian, n), params.visible_angle, names,
+           opp, tuple(w.goalie.tolist()))
+    obs = _OBSERVERS.get(key)
+    if obs is None:
+        obs = _observers(key)
+    s, ver, half, gs, cfg, tables, pool, offsets = obs
+    time = int(w.time)
+    seed = int(rng.integers(0, 2**32 - 1))
+    tids, vals, n_items, n_vals = _buffers(n)
+    rates = _RATES.get(params)
+    if rates is None:
+        rates = _RATES[params] = params.rates
+    out_buf, out_len = _text_buffers(n)
+    k_.see_text_world(
+        s, ver, half, w.view_quality, gs, w.focus_dist, w.focus_dir, w.pos, w.vel, w.body,
+        w.neck, w.active, w.ball_pos, w.ball_vel, w.arm_timer, duration, w.arm_dest,
+        w.tackle_cycles, w.kick_cycles,
         _DEFAULT_ORDER if order is None else np.asarray(order, dtype=np.int64),
-        names, opp, tuple(w.goalie.tolist()), params, rng,
+        _LM_XY, _LM_VERSION, params.quantize_step, params.quantize_step_l, rates[0], rates[1],
+        _MAX_OBS, params.visible_distance, seed, FEATURE_VERSIONS, tids, vals, n_items, n_vals,
+        time, cfg, pool, offsets, out_buf, out_len,
     )
+    return _texts(time, n, key[3], tables, cfg, tids, vals, n_items, n_vals, out_buf, out_len)
+
+
+_OBSERVERS: dict[tuple, tuple] = {}
+
+
+def _observers(key: tuple) -> tuple:
+    """The arrays and naming tables of one set of observers (slots, versions, cones, gaussian,
+    names), kept: a match asks for the same few sets every cycle, and building them each time
+    was a dozen small numpy calls per see."""
+    slot_t, ver_t, va_t, gs_t, base, names, opp, goalie = key
+    s = np.array(slot_t, dtype=np.int64)
+    ver = np.array(ver_t, dtype=np.float64)
+    half = _half_cone(np.array(va_t, dtype=np.float64), base)
+    gs = np.array(gs_t, dtype=np.bool_)
+    cfg, tables, pool, offsets = _configs(list(ver_t), list(slot_t), names, opp, goalie)
+    if len(_OBSERVERS) > 1024:
+        _OBSERVERS.clear()
+    hit = _OBSERVERS[key] = (s, ver, half, gs, cfg, tables, pool, offsets)
+    return hit
+
+
+def _texts(time: int, k: int, gaussian: Sequence[bool], tables: list[list[str]], cfg: np.ndarray,
+           tids: np.ndarray, vals: np.ndarray, n_items: np.ndarray, n_vals: np.ndarray,
+           out_buf: np.ndarray, out_len: np.ndarray) -> list[str]:
+    """The rendered sees; a Gaussian observer's numbers are arbitrary doubles, printed by
+    Python's exact %g from the template ids and values."""
+    out = []
+    lens = out_len.tolist()
+    for r in range(k):
+        if gaussian[r]:
+            table = tables[cfg[r]]
+            t = "".join(map(table.__getitem__, tids[r, :n_items[r]].tolist()))
+            vs = tuple(v if math.isfinite(v) else _CDouble(v) for v in vals[r, :n_vals[r]].tolist())
+            out.append(f"(see {time}" + (t % vs) + ")")
+        else:
+            out.append(out_buf[r, :lens[r]].tobytes().decode("latin-1"))
+    return out
+
+
+def _ints(v: object) -> tuple[int, ...]:
+    if isinstance(v, (int, np.integer)):
+        return (int(v),)
+    if isinstance(v, np.ndarray):
+        return tuple(np.atleast_1d(v).astype(np.int64).tolist())
+    return tuple(int(x) for x in v)
+
+
+def _floats(v: object, n: int) -> tuple[float, ...]:
+    if isinstance(v, (int, float, np.number)):
+        return (float(v),) * n
+    if isinstance(v, np.ndarray):
+        return tuple(np.atleast_1d(v).astype(np.float64).tolist())
+    return tuple(float(x) for x in v)
+
+
+def _bools(v: object, n: int) -> tuple[bool, ...]:
+    if isinstance(v, (bool, np.bool_)):
+        return (bool(v),) * n
+    if isinstance(v, np.ndarray):
+        return tuple(np.atleast_1d(v).astype(np.bool_).tolist())
+    return tuple(bool(x) for x in v)
 
 
 def _per_observer(v: object, n: int, dtype: type) -> np.ndarray:
@@ -594,3 +669,7 @@ def warm_up() -> None:
                      np.zeros(2), np.zeros(2))
     see_messages(scene, Observers.make([0, 1], [15.0, 19.0], 90.0, gaussian=[False, True]), None,
                  np.random.default_rng(0))
+    from server.physics.world import World
+
+    see_messages_world(World(), [0, 1], [15.0, 19.0], None, np.random.default_rng(0),
+                       visible_angles=[90.0, 90.0], gaussian=[False, True])
