@@ -182,8 +182,8 @@ class Stadium:
     def send_raw(self, sock: Any, text: str, addr: Addr) -> None:
         self.poller.send(sock, datagram(text), addr)
 
-    def recv(self) -> int:
-        n = self.poller.drain()
+    def recv(self, ready: list[tuple[int, int]] | None = None) -> int:
+        n = self.poller.drain(ready)
         self.remove_disconnected_clients()
         return n
 

@@ -153,8 +153,15 @@ async def think_phase(stadium: Stadium, state: dict[str, float]) -> bool:
         stadium.send(c, "(think)")
     start = trio.current_time()
     deadline = start + MAX_MSEC_WAITED / 1000.0
+    # Blocking in the poller, the first read waits for what the block reports (the (think)s
+    # were only queued: nobody has answered yet), and each later read takes the sockets the
+    # block found ready (see Poller.drain). With nobody to wait for, the one read is a full
+    # drain: it is what takes in a newcomer's init.
+    waiting = any(c.connected for c in targets)
+    ready: list[tuple[int, int]] | None = [] if own and waiting else None
     while True:
-        stadium.recv()
+        if ready is None or ready:
+            stadium.recv(ready)
         if all(c.done or not c.connected for c in targets):
             state["missed"] = 0
             # Yield to trio now and then even when nobody is waited for (no clients: the

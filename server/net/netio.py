@@ -169,14 +169,22 @@ class Poller:
         out, self._refused = self._refused, []
         return out
 
-    def drain(self) -> int:
-        """Read every datagram waiting on any socket now; return how many were handled."""
+    def drain(self, ready: list[tuple[int, int]] | None = None) -> int:
+        """Read every datagram waiting on any socket now; return how many were handled.
+
+        ``ready``: the events a :meth:`block` just returned. Then those sockets are read (each
+        until it is empty, as always) and the drain ends without asking epoll again: the
+        synch think phase blocks again right after, which returns at once if more has come.
+        That saves two ``epoll_wait`` calls a cycle that found what was already known.
+        """
         self.flush()
         handled = 0
         order = self._order
         budget = DRAIN_BUDGET
+        repoll = ready is None
         while True:
-            events = self._ep.poll(0)
+            events = self._ep.poll(0) if ready is None else ready
+            ready = None
             if not events:
                 return handled
             if len(events) > 1:
@@ -227,15 +235,18 @@ class Poller:
                     if budget <= 0:
                         self._resume = order.get(fd, (99, 0))
                         return handled
+            if not repoll:
+                return handled
 
-    def block(self, timeout: float) -> bool:
+    def block(self, timeout: float) -> list[tuple[int, int]]:
         """Block the thread (not just this task) until some socket is readable or ``timeout``
-        seconds pass; True if one is. For the synch timer's think phase, where nothing else in
-        the server has work to do: a trio wait costs a cancel scope, an epoll registration and
-        a pass of trio's scheduler each time, which with few clients was a good part of a
-        cycle. The caller still yields to trio often enough for signals to be seen."""
+        seconds pass; return the ready events (empty if none), for :meth:`drain`. For the
+        synch timer's think phase, where nothing else in the server has work to do: a trio
+        wait costs a cancel scope, an epoll registration and a pass of trio's scheduler each
+        time, which with few clients was a good part of a cycle. The caller still yields to
+        trio often enough for signals to be seen."""
         self.flush()
-        return bool(self._ep.poll(max(timeout, 0.0), 1))
+        return self._ep.poll(max(timeout, 0.0))
 
     async def wait(self, timeout: float) -> None:
         """Sleep until some socket is readable or ``timeout`` seconds pass."""
