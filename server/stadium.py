@@ -846,6 +846,8 @@ class Stadium:
 
     def _shuffled_players(self) -> list[PlayerClient]:
         clients = [self.players[s] for s in sorted(self.players)]
+        if len(clients) < 2:
+            return clients  # a permutation of one draws nothing: the stream is the same
         return [clients[i] for i in self.rng.permutation(len(clients)).tolist()]
 
     def think_targets(self) -> list[Client]:

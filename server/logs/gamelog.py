@@ -134,16 +134,22 @@ class GameLogger:
         return f"{w.time},{w.stoppage_time}\t"
 
     def recv_player(self, team: str, unum: int, text: str) -> None:
+        if self.text is None and self.game is None:
+            return  # no log at all (every datagram of a learning run): nothing to format
         if self.text is not None:
             self.text.write(f"{self._stamp()}Recv {team}_{unum}: {text}\n")
         self._record_recv(f"Recv {team}_{unum}: {text}")
 
     def recv_trainer(self, text: str) -> None:
+        if self.text is None and self.game is None:
+            return  # no log at all (every datagram of a learning run): nothing to format
         if self.text is not None:
             self.text.write(f"{self._stamp()}Recv Coach: {text}\n")
         self._record_recv(f"Recv Coach: {text}")
 
     def recv_olcoach(self, team: str, text: str) -> None:
+        if self.text is None and self.game is None:
+            return  # no log at all (every datagram of a learning run): nothing to format
         if self.text is not None:
             self.text.write(f"{self._stamp()}Recv {team}_Coach: {text}\n")
         self._record_recv(f"Recv {team}_Coach: {text}")
