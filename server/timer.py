@@ -127,6 +127,75 @@ class _Schedule:
             self.c_svt = 1 if self.q_svt <= self.c_svt else self.c_svt + 1
 
 
+    def state(self) -> tuple:
+        return (self.c_simt, self.c_sbt, self.c_sent, self.c_svt, self.c_synch,
+                self.c_synch_see, self.sent_synch_see)
+
+
+_PHASES = ("new_simulator_step", "send_sense_body", "send_visuals", "send_synch_visuals",
+           "send_coach_messages")
+_MAX_PLAN_TICKS = 100_000
+
+
+class _Recorder:
+    """Stands in for the stadium while :func:`synch_plan` runs the schedule dry: each phase
+    only notes its name."""
+
+    def __init__(self) -> None:
+        self.fired: list[str] = []
+        for name in _PHASES:
+            setattr(self, name, self._note(name))
+
+    def _note(self, name: str) -> Any:
+        def phase() -> None:
+            self.fired.append(name)
+
+        phase.__name__ = name
+        return phase
+
+
+Plan = tuple[tuple[tuple[str, ...], bool], ...]
+
+
+def synch_plan(sp: Any) -> tuple[Plan, Plan] | None:
+    """The synch timer's ticks worked out once: the first ``lcm_step`` and the one every later
+    period repeats, each a list of (the phases that fire at a tick, in order; whether the think
+    phase follows).
+
+    Why: the counters (``_Schedule``) depend on nothing but the parameters and the clock, so
+    once a period ends with the counters where the one before ended, every period after fires
+    the same sequence; walking it from a list saves the comparisons and counter updates of
+    every tick (most of the timer's own cost per cycle). The first period is its own (the
+    v18 synch see at offset 0 fires at its first tick only). The dry run is checked: if the
+    second period does not end where the first did, or a period does not end, there is no
+    plan and the timer works tick by tick as before.
+    """
+    s = _Schedule(sp)
+    rec = _Recorder()
+    periods: list[tuple[Plan, tuple]] = []
+    lcmt = 0.0
+    for _period in range(2):
+        ticks: list[tuple[tuple[str, ...], bool]] = []
+        for _ in range(_MAX_PLAN_TICKS):
+            lcmt = s.next_tick(lcmt, s.sim * (s.c_synch - 1) + float(sp.synch_offset))
+            rec.fired.clear()
+            s.phases(rec, lcmt)  # type: ignore[arg-type]
+            think = lcmt >= s.sim * (s.c_synch - 1) + float(sp.synch_offset)
+            if think:
+                s.c_synch += 1
+            ticks.append((tuple(rec.fired), think))
+            if lcmt >= s.lcm:
+                lcmt = 0.0
+                s.c_synch = 1
+                s.c_synch_see = 1
+                break
+        else:
+            return None
+        periods.append((tuple(ticks), s.state()))
+    (first, end1), (repeat, end2) = periods
+    return (first, repeat) if end1 == end2 else None
+
+
 async def think_phase(stadium: Stadium, state: dict[str, float]) -> bool:
     """Stadium::doSendThink: send ``(think)``, read datagrams until every ``(done)`` is in.
 
@@ -203,7 +272,11 @@ async def run_synch(stadium: Stadium, max_cycles: int | None = None, *,
     state: dict[str, float] = {"missed": 0, "yielded": trio.current_time(),
                                "own_thread": own_thread}
     poller = stadium.poller
+    plan = synch_plan(sp)
     try:
+        if plan is not None:
+            await _run_plan(stadium, plan, state, max_cycles)
+            return
         while stadium.alive:
             defer = len(stadium.players) <= DEFER_MAX_PLAYERS
             if defer != poller.defer:
@@ -225,6 +298,34 @@ async def run_synch(stadium: Stadium, max_cycles: int | None = None, *,
     finally:
         poller.defer = False
         poller.flush()
+
+
+async def _run_plan(stadium: Stadium, plan: tuple[Plan, Plan], state: dict[str, float],
+                    max_cycles: int | None) -> None:
+    """run_synch's loop over a :func:`synch_plan`: the same phases at the same ticks, in the
+    same order, with the same checks between them."""
+    poller = stadium.poller
+    steps = 0
+    period = plan[0]
+    while True:
+        for fired, think in period:
+            if not stadium.alive:
+                return
+            defer = len(stadium.players) <= DEFER_MAX_PLAYERS
+            if defer != poller.defer:
+                poller.flush()
+                poller.defer = defer  # see Poller.flush: sent at the next read or wait
+            for name in fired:
+                _run(stadium, getattr(stadium, name))
+                if name == "new_simulator_step":
+                    steps += 1
+            if max_cycles is not None and steps >= max_cycles:
+                return
+            if think:
+                if await think_phase(stadium, state):
+                    stadium.alive = False
+                _run(stadium, stadium.end_think_phase)
+        period = plan[1]
 
 
 async def run_realtime(stadium: Stadium, max_cycles: int | None = None) -> None:
