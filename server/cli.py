@@ -183,8 +183,10 @@ def main(argv: list[str] | None = None) -> int:
             return 0
         if a == "--warm-up":  # fill numba's cache (make install), then exit
             from server.physics import step as physics
+            from server.sensors import vision
 
             warm_up()
+            vision.warm_up_scene()
             physics.warm_up(physics.PhysicsParams(P.server_params({}), _default_types()))
             return 0
         if a == "--no-conf":

@@ -662,14 +662,21 @@ def see_message(
 
 
 def warm_up() -> None:
-    """Compile (or load from numba's cache) the vision kernels now rather than at the first
-    see: a fresh install compiles for several seconds, which would delay that see."""
+    """Compile (or load from numba's cache) the kernel the server's sees use
+    (:func:`see_messages_world`) now rather than at the first see: a fresh install compiles
+    for several seconds, which would delay that see. The scene path (:func:`see_messages`,
+    for library users and tests) loads its own kernel at its first call."""
+    from server.physics.world import World
+
+    see_messages_world(World(), [0, 1], [15.0, 19.0], None, np.random.default_rng(0),
+                       visible_angles=[90.0, 90.0], gaussian=[False, True])
+
+
+def warm_up_scene() -> None:
+    """The scene path's kernel into numba's cache (``make install``), so a library user's or a
+    test's first :func:`see_messages` does not compile it."""
     z = np.zeros((N_SLOTS, 2))
     scene = SeeScene(0, z, z, np.zeros(N_SLOTS), np.zeros(N_SLOTS), np.ones(N_SLOTS, dtype=bool),
                      np.zeros(2), np.zeros(2))
     see_messages(scene, Observers.make([0, 1], [15.0, 19.0], 90.0, gaussian=[False, True]), None,
                  np.random.default_rng(0))
-    from server.physics.world import World
-
-    see_messages_world(World(), [0, 1], [15.0, 19.0], None, np.random.default_rng(0),
-                       visible_angles=[90.0, 90.0], gaussian=[False, True])
