@@ -15,63 +15,6 @@ from hypothesis import strategies as st
 from protocol import params as P
 from server import timer as T
 
-PERIODS = 4
-
-
-def _walk(sp) -> list[tuple[float, tuple[str, ...], bool]]:
-    """PERIODS lcm periods of run_synch's own loop, recorded."""
-    s = T._Schedule(sp)
-    rec = T._Recorder()
-    out = []
-    lcmt = 0.0
-    periods = 0
-    while periods < PERIODS:
-        lcmt = s.next_tick(lcmt, s.sim * (s.c_synch - 1) + float(sp.synch_offset))
-        rec.fired.clear()
-        s.phases(rec, lcmt)
-        think = lcmt >= s.sim * (s.c_synch - 1) + float(sp.synch_offset)
-        if think:
-            s.c_synch += 1
-        out.append((tuple(rec.fired), think))
-        if lcmt >= s.lcm:
-            lcmt = 0.0
-            s.c_synch = 1
-            s.c_synch_see = 1
-            periods += 1
-    return out
-
-
-def _replay(plan) -> list[tuple[tuple[str, ...], bool]]:
-    first, repeat = plan
-    return list(first) + list(repeat) * (PERIODS - 1)
-
-
-steps = st.sampled_from([10, 20, 30, 40, 50, 60, 100, 150, 200])
-
-
-@settings(max_examples=300, deadline=None)
-@given(sim=steps, sb=steps, send=steps, cv=steps,
-       synch_offset=st.integers(0, 99), synch_see_offset=st.integers(0, 99))
-def test_plan_fires_what_the_schedule_fires(sim, sb, send, cv, synch_offset,
-                                             synch_see_offset) -> None:
-    sp = P.server_params({"synch_mode": True, "simulator_step": sim, "sense_body_step": sb,
-                          "send_step": send, "send_vi_step": cv, "synch_offset": synch_offset,
-                          "synch_see_offset": synch_see_offset})
-    plan = T.synch_plan(sp)
-    if plan is None:  # the timer then walks tick by tick: nothing to compare
-        return
-    assert _replay(plan) == _walk(sp)
-
-
-def test_the_default_parameters_have_a_plan() -> None:
-    sp = P.server_params({"synch_mode": True})
-    first, repeat = T.synch_plan(sp)
-    # rcssserver's defaults: 100 ms cycles, visual ticks every 37.5 ms, the think phase at
-    # 60 ms; the first period also fires the v18 synch see at offset 0 at its first tick
-    assert first[0] == (("send_synch_visuals",), False)
-    assert sum(think for _, think in repeat) == 3
-    assert sum("new_simulator_step" in fired for fired, _ in repeat) == 3
-
 
 class _Stadium:
     """Counts what run_synch calls, and stops after a number of steps."""
@@ -101,18 +44,55 @@ class _Stadium:
         return phase
 
 
-def test_run_synch_on_the_plan_calls_the_phases_of_the_walk(monkeypatch) -> None:
-    sp = P.server_params({"synch_mode": True})
+async def _think(stadium, state) -> bool:
+    stadium.calls.append("think")
+    return False
 
-    async def think(stadium, state) -> bool:
-        stadium.calls.append("think")
-        return False
 
-    monkeypatch.setattr(T, "think_phase", think)
-    planned = _Stadium(sp)
-    trio.run(T.run_synch, planned, 10)
-    monkeypatch.setattr(T, "synch_plan", lambda sp: None)
-    walked = _Stadium(sp)
-    trio.run(T.run_synch, walked, 10)
-    assert planned.calls == walked.calls
-    assert planned.calls.count("new_simulator_step") == 10
+def _both(sp, steps: int) -> tuple[list[str], list[str]]:
+    """The phases run_synch calls over ``steps`` steps, with its plan and tick by tick."""
+    real_plan, real_think = T.synch_plan, T.think_phase
+    T.think_phase = _think
+    try:
+        planned = _Stadium(sp)
+        trio.run(T.run_synch, planned, steps)
+        T.synch_plan = lambda sp: None
+        walked = _Stadium(sp)
+        trio.run(T.run_synch, walked, steps)
+    finally:
+        T.synch_plan, T.think_phase = real_plan, real_think
+    return planned.calls, walked.calls
+
+
+def test_run_synch_on_the_plan_calls_what_the_tick_by_tick_loop_calls() -> None:
+    planned, walked = _both(P.server_params({"synch_mode": True}), 10)
+    assert planned == walked
+    assert planned.count("new_simulator_step") == 10
+    assert planned.count("think") == 10
+
+
+steps = st.sampled_from([10, 20, 30, 40, 50, 60, 100, 150, 200])
+
+
+@settings(max_examples=300, deadline=None)
+@given(sim=steps, sb=steps, send=steps, cv=steps,
+       synch_offset=st.integers(0, 99), synch_see_offset=st.integers(0, 99))
+def test_plan_fires_what_the_schedule_fires(sim, sb, send, cv, synch_offset,
+                                             synch_see_offset) -> None:
+    sp = P.server_params({"synch_mode": True, "simulator_step": sim, "sense_body_step": sb,
+                          "send_step": send, "send_vi_step": cv, "synch_offset": synch_offset,
+                          "synch_see_offset": synch_see_offset})
+    if T.synch_plan(sp) is None:  # the timer then walks tick by tick: nothing to compare
+        return
+    # four lcm periods: the first, its repeat, and two more that must repeat it too
+    planned, walked = _both(sp, 4 * int(sp.lcm_step) // sim)
+    assert planned == walked
+
+
+def test_the_default_parameters_have_a_plan() -> None:
+    first, repeat = T.synch_plan(P.server_params({"synch_mode": True}))
+    # rcssserver's defaults: 100 ms cycles, visual ticks every 37.5 ms, the think phase at
+    # 60 ms; the first period also fires the v18 synch see at offset 0 at its first tick
+    assert first[0] == (("send_synch_visuals",), False)
+    assert sum(think for _, think in repeat) == 3
+    assert sum("new_simulator_step" in fired for fired, _ in repeat) == 3
