@@ -146,13 +146,16 @@ def show_body(st: Stadium, version: int) -> str:
 
 def _records(st: Stadium, version: int, arm_on: np.ndarray, count_cols: list[Any],
              base: float, slots: list[int]) -> dict[int, str]:
-    """The show records of ``slots``, printed (SerializerMonitorStdv3/v4/v5)."""
+    """The show records of ``slots``, printed (SerializerMonitorStdv3/v4/v5).
+
+    Only those slots are quantised, in two numpy passes (one per precision): an RL game
+    prints one or two records a cycle, and eleven passes over all 22 slots were most of a
+    monitor's cost per cycle."""
     w = st.world
-    px, py = _qa(w.pos[:, 0]), _qa(w.pos[:, 1])
-    vx, vy = _qa(w.vel[:, 0]), _qa(w.vel[:, 1])
-    body, neck = _qa(w.body, 0.001), _qa(w.neck, 0.001)
-    ax, ay = _qa(w.arm_dest[:, 0]), _qa(w.arm_dest[:, 1])
-    fd, fa = _qa(w.focus_dist), _qa(w.focus_dir)
+    idx = np.asarray(slots, dtype=np.int64)
+    fine = _qa(np.column_stack([w.pos[idx], w.vel[idx], w.arm_dest[idx], w.focus_dist[idx],
+                                w.focus_dir[idx]]))
+    coarse = _qa(np.column_stack([w.body[idx], w.neck[idx]]), 0.001)
     ptype = w.ptype.tolist()
     state = w.shown_state.tolist()
     arm = arm_on.tolist()
@@ -165,16 +168,18 @@ def _records(st: Stadium, version: int, arm_on: np.ndarray, count_cols: list[Any
     target = w.focus_target.tolist()
     counts = np.stack(count_cols, axis=1).tolist()
     out = {}
-    for s in slots:
+    for k, s in enumerate(slots):
+        px, py, vx, vy, ax, ay, fd, fa = fine[k]
+        body, neck = coarse[k]
         st_ = state[s]
         rec = (f" (({_SIDE[s // 11]} {s % 11 + 1}) {ptype[s]} {f'{st_:#x}' if st_ else '0'}"
-               f" {px[s]:g} {py[s]:g} {vx[s]:g} {vy[s]:g} {body[s]:g} {neck[s]:g}")
+               f" {px:g} {py:g} {vx:g} {vy:g} {body:g} {neck:g}")
         if arm[s]:
-            rec += f" {ax[s]:g} {ay[s]:g}"
+            rec += f" {ax:g} {ay:g}"
         va = base * (((2.0, 4.0, 6.0)[width[s]] / 3.0) if synch[s] else (0.5, 1.0, 2.0)[width[s]])
         rec += f" (v {'h' if high[s] else 'l'} {_q(va, 0.001)})"
         if version >= 5:
-            rec += f" (fp {fd[s]:g} {fa[s]:g})"
+            rec += f" (fp {fd:g} {fa:g})"
         if version >= 4:
             rec += f" (s {stamina[s]:g} {effort[s]:g} {recovery[s]:g} {capacity[s]:g})"
         else:
