@@ -638,12 +638,6 @@ def _bools(v: object, n: int) -> tuple[bool, ...]:
     return tuple(bool(x) for x in v)
 
 
-def _per_observer(v: object, n: int, dtype: type) -> np.ndarray:
-    if isinstance(v, (bool, int, float, np.number, np.bool_)):
-        return np.full(n, v, dtype=dtype)
-    return np.ascontiguousarray(v, dtype=dtype)
-
-
 def see_message(
     world: object,
     slot: int,
