@@ -244,6 +244,13 @@ async def think_phase(stadium: Stadium, state: dict[str, float]) -> bool:
             return False
         now = trio.current_time()
         if now >= deadline:
+            if ready is not None:
+                # The last read took only what a block reported (or nothing, right after the
+                # thinks): read everything before calling the cycle missed. A server frozen
+                # by an env (SIGSTOP) while its clients' (done)s came in finds them here, as
+                # it did when every pass began with a full read.
+                ready = None
+                continue
             if w.time > 0:
                 state["missed"] += 1
                 stadium.log(f"Someone missed a cycle at {w.time}")

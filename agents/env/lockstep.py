@@ -173,6 +173,13 @@ class Lockstep:
                         link.read_cycle(self.timeout)
         except OSError:  # socket.timeout, ConnectionRefusedError (ICMP: nobody listens)
             raise self._failure(during) from None
+        # Every link has its (think): frozen until the next cycle's (done)s are in. Without
+        # it, a server on a loaded machine could end a think phase at its 1.25 s limit
+        # while this process was still working (before kick-off it does so silently), and
+        # the late (done) then counted for the next phase: a command of one cycle acted in
+        # another, and two envs reset with the same seed parted (PettingZoo's seed test,
+        # 3 runs in 8 with two CPU hogs beside it).
+        self.server.pause()
 
     def _failure(self, during: str) -> ServerDied:
         deadline = time.monotonic() + 2.0
