@@ -104,8 +104,18 @@ def _qa(a: Any, prec: float = 0.0001) -> list[float]:
 _RECORDS: dict[tuple[int, float, int, bytes], str] = {}
 
 
+# the columns of show_body's table, one row per slot (every value is exact in a double)
+_POS, _VEL, _BODY, _NECK, _ARM, _FD, _FA = 0, 2, 4, 5, 6, 8, 9
+_PTYPE, _STATE, _ARM_ON, _WIDTH, _SYNCH, _HIGH = 10, 11, 12, 13, 14, 15
+_STAMINA, _EFFORT, _RECOVERY, _CAPACITY, _TARGET, _ACTIVE, _COUNTS = 16, 17, 18, 19, 20, 21, 22
+_FINE = [_POS, _POS + 1, _VEL, _VEL + 1, _ARM, _ARM + 1, _FD, _FA]  # quantised to 0.0001
+
+
 def show_body(st: Stadium, version: int) -> str:
-    """The ball and the 22 player records of a show (serializer v3, v4 or v5)."""
+    """The ball and the 22 player records of a show (serializer v3, v4 or v5).
+
+    Every field of every slot is read in one ``column_stack``: an idle slot's record is found
+    by the bytes of its row, and the records to print come from the same table."""
     w = st.world
     sp = st.sp
     bx, by, bvx, bvy = _qa([w.ball_pos[0], w.ball_pos[1], w.ball_vel[0], w.ball_vel[1]])
@@ -117,26 +127,26 @@ def show_body(st: Stadium, version: int) -> str:
         count_cols.append(w.change_focus_count)
     arm_on = w.arm_timer < int(sp.point_to_duration)
     base = float(sp.visible_angle)
+    table = np.column_stack([
+        w.pos, w.vel, w.body, w.neck, w.arm_dest, w.focus_dist, w.focus_dir, w.ptype,
+        w.shown_state, arm_on, w.view_width, w.synch_see, w.view_quality, w.stamina,
+        w.effort, w.recovery, w.capacity, w.focus_target, w.active, *count_cols,
+    ]).astype(np.float64)
     records: list[str | None] = [None] * NUM_SLOTS
     keys: dict[int, tuple[int, float, int, bytes]] = {}
     idle = np.flatnonzero(~w.active)
     if idle.size:
-        table = np.column_stack([
-            w.pos, w.vel, w.body, w.neck, w.arm_dest, w.focus_dist, w.focus_dir, w.ptype,
-            w.shown_state, arm_on, w.view_width, w.synch_see, w.view_quality, w.stamina,
-            w.effort, w.recovery, w.capacity, w.focus_target, *count_cols,
-        ]).astype(np.float64)[idle]
-        raw = table.tobytes()
+        raw = table[idle].tobytes()
         row = table.shape[1] * 8
         for k, s in enumerate(idle.tolist()):
             key = keys[s] = (version, base, s, raw[k * row:(k + 1) * row])
             records[s] = _RECORDS.get(key)
     missing = [s for s in range(NUM_SLOTS) if records[s] is None]
     if missing:
-        fresh = _records(st, version, arm_on, count_cols, base, missing)
+        fresh = _records(table, version, base, missing)
         if len(_RECORDS) > 20_000:
             _RECORDS.clear()
-        for s, rec in fresh.items():
+        for s, rec in zip(missing, fresh, strict=True):
             records[s] = rec
             if s in keys:
                 _RECORDS[keys[s]] = rec
@@ -144,50 +154,37 @@ def show_body(st: Stadium, version: int) -> str:
     return "".join(parts)
 
 
-def _records(st: Stadium, version: int, arm_on: np.ndarray, count_cols: list[Any],
-             base: float, slots: list[int]) -> dict[int, str]:
-    """The show records of ``slots``, printed (SerializerMonitorStdv3/v4/v5).
-
-    Only those slots are quantised, in two numpy passes (one per precision): an RL game
-    prints one or two records a cycle, and eleven passes over all 22 slots were most of a
-    monitor's cost per cycle."""
-    w = st.world
-    idx = np.asarray(slots, dtype=np.int64)
-    fine = _qa(np.column_stack([w.pos[idx], w.vel[idx], w.arm_dest[idx], w.focus_dist[idx],
-                                w.focus_dir[idx]]))
-    coarse = _qa(np.column_stack([w.body[idx], w.neck[idx]]), 0.001)
-    ptype = w.ptype.tolist()
-    state = w.shown_state.tolist()
-    arm = arm_on.tolist()
-    width = w.view_width.tolist()
-    synch = w.synch_see.tolist()
-    high = w.view_quality.tolist()
-    stamina, effort = w.stamina.tolist(), w.effort.tolist()
-    recovery, capacity = w.recovery.tolist(), w.capacity.tolist()
-    active = w.active.tolist()
-    target = w.focus_target.tolist()
-    counts = np.stack(count_cols, axis=1).tolist()
-    out = {}
-    for k, s in enumerate(slots):
-        px, py, vx, vy, ax, ay, fd, fa = fine[k]
-        body, neck = coarse[k]
-        st_ = state[s]
-        rec = (f" (({_SIDE[s // 11]} {s % 11 + 1}) {ptype[s]} {f'{st_:#x}' if st_ else '0'}"
-               f" {px:g} {py:g} {vx:g} {vy:g} {body:g} {neck:g}")
-        if arm[s]:
-            rec += f" {ax:g} {ay:g}"
-        va = base * (((2.0, 4.0, 6.0)[width[s]] / 3.0) if synch[s] else (0.5, 1.0, 2.0)[width[s]])
-        rec += f" (v {'h' if high[s] else 'l'} {_q(va, 0.001)})"
+def _records(table: np.ndarray, version: int, base: float, slots: list[int]) -> list[str]:
+    """The show records of ``slots``, printed (SerializerMonitorStdv3/v4/v5) from their rows
+    of show_body's table: positions, velocities, arm and focus quantised to 0.0001, the
+    angles to 0.001 (only these rows: an RL game prints one or two records a cycle)."""
+    rows = table[np.asarray(slots, dtype=np.int64)]
+    rows[:, _FINE] = np.rint(rows[:, _FINE] / 0.0001) * 0.0001
+    rows[:, _BODY:_NECK + 1] = np.rint(rows[:, _BODY:_NECK + 1] / 0.001) * 0.001
+    out = []
+    # the integer columns, read as ints (ptype, state, width, target, then the counts)
+    ints = rows[:, [_PTYPE, _STATE, _WIDTH, _TARGET, *range(_COUNTS, rows.shape[1])]]
+    for s, r, n in zip(slots, rows.tolist(), ints.astype(np.int64).tolist(), strict=True):
+        st_ = n[1]
+        rec = (f" (({_SIDE[s // 11]} {s % 11 + 1}) {n[0]} {f'{st_:#x}' if st_ else '0'}"
+               f" {r[_POS]:g} {r[_POS + 1]:g} {r[_VEL]:g} {r[_VEL + 1]:g} {r[_BODY]:g}"
+               f" {r[_NECK]:g}")
+        if r[_ARM_ON]:
+            rec += f" {r[_ARM]:g} {r[_ARM + 1]:g}"
+        width = n[2]
+        va = base * (((2.0, 4.0, 6.0)[width] / 3.0) if r[_SYNCH] else (0.5, 1.0, 2.0)[width])
+        rec += f" (v {'h' if r[_HIGH] else 'l'} {_q(va, 0.001)})"
         if version >= 5:
-            rec += f" (fp {fd:g} {fa:g})"
+            rec += f" (fp {r[_FD]:g} {r[_FA]:g})"
         if version >= 4:
-            rec += f" (s {stamina[s]:g} {effort[s]:g} {recovery[s]:g} {capacity[s]:g})"
+            rec += (f" (s {r[_STAMINA]:g} {r[_EFFORT]:g} {r[_RECOVERY]:g}"
+                    f" {r[_CAPACITY]:g})")
         else:
-            rec += f" (s {stamina[s]:g} {effort[s]:g} {recovery[s]:g})"
-        ft = target[s]
-        if active[s] and ft >= 0:
+            rec += f" (s {r[_STAMINA]:g} {r[_EFFORT]:g} {r[_RECOVERY]:g})"
+        ft = n[3]
+        if r[_ACTIVE] and ft >= 0:
             rec += f" (f {_SIDE[ft // 11]} {ft % 11 + 1})"
-        out[s] = rec + " (c " + " ".join(map(str, counts[s])) + "))"
+        out.append(rec + " (c " + " ".join(map(str, n[4:])) + "))")
     return out
 
 
