@@ -15,7 +15,8 @@ def test_cached_records_print_as_fresh_ones() -> None:
 
     p, c, o = free_udp_ports(3)
     st = build_stadium([f"server::port={p}", f"server::coach_port={c}",
-                        f"server::olcoach_port={o}"], use_conf=False)
+                        f"server::olcoach_port={o}", "server::game_logging=false",
+                        "server::text_logging=false"], use_conf=False)  # no log in the cwd
     try:
         w = st.world
         rng = np.random.default_rng(11)

@@ -114,8 +114,9 @@ def test_a_gaussian_see_of_a_nan_world_prints_as_c_does() -> None:
     from server.physics.world import enable_player
     from server.sensors import vision
 
-    st = build_stadium(["server::port=0", "server::coach_port=0", "server::olcoach_port=0"],
-                       use_conf=False)
+    st = build_stadium(["server::port=0", "server::coach_port=0", "server::olcoach_port=0",
+                        "server::game_logging=false", "server::text_logging=false"],
+                       use_conf=False)  # no log files in the checkout
     try:
         w = st.world
         for s in (0, 1):
