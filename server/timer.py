@@ -126,6 +126,24 @@ class _Schedule:
             self.c_svt = int(math.floor(lcmt / self.cv))
             self.c_svt = 1 if self.q_svt <= self.c_svt else self.c_svt + 1
 
+    def advance(self, stadium: Any, lcmt: float) -> tuple[float, bool]:
+        """One pass of SynchTimer::run's loop: the next tick, the phases due at it, and
+        whether the think phase follows (its counter then moves on)."""
+        lcmt = self.next_tick(lcmt, self.sim * (self.c_synch - 1) + float(self.sp.synch_offset))
+        self.phases(stadium, lcmt)
+        think = lcmt >= self.sim * (self.c_synch - 1) + float(self.sp.synch_offset)
+        if think:
+            self.c_synch += 1
+        return lcmt, think
+
+    def restart(self, lcmt: float) -> float:
+        """The end of an ``lcm_step``: the clock and the think and synch-see counters start
+        again (the others wrap by themselves); ``lcmt`` unchanged before it."""
+        if lcmt < self.lcm:
+            return lcmt
+        self.c_synch = 1
+        self.c_synch_see = 1
+        return 0.0
 
     def state(self) -> tuple:
         return (self.c_simt, self.c_sbt, self.c_sent, self.c_svt, self.c_synch,
@@ -177,17 +195,11 @@ def synch_plan(sp: Any) -> tuple[Plan, Plan] | None:
     for _period in range(2):
         ticks: list[tuple[tuple[str, ...], bool]] = []
         for _ in range(_MAX_PLAN_TICKS):
-            lcmt = s.next_tick(lcmt, s.sim * (s.c_synch - 1) + float(sp.synch_offset))
             rec.fired.clear()
-            s.phases(rec, lcmt)  # type: ignore[arg-type]
-            think = lcmt >= s.sim * (s.c_synch - 1) + float(sp.synch_offset)
-            if think:
-                s.c_synch += 1
+            lcmt, think = s.advance(rec, lcmt)
             ticks.append((tuple(rec.fired), think))
             if lcmt >= s.lcm:
-                lcmt = 0.0
-                s.c_synch = 1
-                s.c_synch_see = 1
+                lcmt = s.restart(lcmt)
                 break
         else:
             return None
@@ -285,23 +297,13 @@ async def run_synch(stadium: Stadium, max_cycles: int | None = None, *,
             await _run_plan(stadium, plan, state, max_cycles)
             return
         while stadium.alive:
-            defer = len(stadium.players) <= DEFER_MAX_PLAYERS
-            if defer != poller.defer:
-                poller.flush()
-                poller.defer = defer  # see Poller.flush: sent at the next read or wait
-            lcmt = s.next_tick(lcmt, s.sim * (s.c_synch - 1) + float(sp.synch_offset))
-            s.phases(stadium, lcmt)
+            _set_defer(stadium)
+            lcmt, think = s.advance(stadium, lcmt)
             if max_cycles is not None and s.steps >= max_cycles:
                 return
-            if lcmt >= s.sim * (s.c_synch - 1) + float(sp.synch_offset):
-                if await think_phase(stadium, state):
-                    stadium.alive = False
-                _run(stadium, stadium.end_think_phase)
-                s.c_synch += 1
-            if lcmt >= s.lcm:
-                lcmt = 0.0
-                s.c_synch = 1
-                s.c_synch_see = 1
+            if think:
+                await _think(stadium, state)
+            lcmt = s.restart(lcmt)
     finally:
         poller.defer = False
         poller.flush()
@@ -311,17 +313,13 @@ async def _run_plan(stadium: Stadium, plan: tuple[Plan, Plan], state: dict[str, 
                     max_cycles: int | None) -> None:
     """run_synch's loop over a :func:`synch_plan`: the same phases at the same ticks, in the
     same order, with the same checks between them."""
-    poller = stadium.poller
     steps = 0
     period = plan[0]
     while True:
         for fired, think in period:
             if not stadium.alive:
                 return
-            defer = len(stadium.players) <= DEFER_MAX_PLAYERS
-            if defer != poller.defer:
-                poller.flush()
-                poller.defer = defer  # see Poller.flush: sent at the next read or wait
+            _set_defer(stadium)
             for name in fired:
                 _run(stadium, getattr(stadium, name))
                 if name == "new_simulator_step":
@@ -329,10 +327,23 @@ async def _run_plan(stadium: Stadium, plan: tuple[Plan, Plan], state: dict[str, 
             if max_cycles is not None and steps >= max_cycles:
                 return
             if think:
-                if await think_phase(stadium, state):
-                    stadium.alive = False
-                _run(stadium, stadium.end_think_phase)
+                await _think(stadium, state)
         period = plan[1]
+
+
+def _set_defer(stadium: Stadium) -> None:
+    """Queue the sends while few players play (see DEFER_MAX_PLAYERS)."""
+    poller = stadium.poller
+    defer = len(stadium.players) <= DEFER_MAX_PLAYERS
+    if defer != poller.defer:
+        poller.flush()
+        poller.defer = defer  # see Poller.flush: sent at the next read or wait
+
+
+async def _think(stadium: Stadium, state: dict[str, float]) -> None:
+    if await think_phase(stadium, state):
+        stadium.alive = False
+    _run(stadium, stadium.end_think_phase)
 
 
 async def run_realtime(stadium: Stadium, max_cycles: int | None = None) -> None:

@@ -134,25 +134,21 @@ class GameLogger:
         return f"{w.time},{w.stoppage_time}\t"
 
     def recv_player(self, team: str, unum: int, text: str) -> None:
-        if self.text is None and self.game is None:
-            return  # no log at all (every datagram of a learning run): nothing to format
-        if self.text is not None:
-            self.text.write(f"{self._stamp()}Recv {team}_{unum}: {text}\n")
-        self._record_recv(f"Recv {team}_{unum}: {text}")
+        if self.text is not None or self.game is not None:  # a learning run logs nothing
+            self._recv(f"Recv {team}_{unum}: {text}")
 
     def recv_trainer(self, text: str) -> None:
-        if self.text is None and self.game is None:
-            return  # no log at all (every datagram of a learning run): nothing to format
-        if self.text is not None:
-            self.text.write(f"{self._stamp()}Recv Coach: {text}\n")
-        self._record_recv(f"Recv Coach: {text}")
+        if self.text is not None or self.game is not None:
+            self._recv(f"Recv Coach: {text}")
 
     def recv_olcoach(self, team: str, text: str) -> None:
-        if self.text is None and self.game is None:
-            return  # no log at all (every datagram of a learning run): nothing to format
+        if self.text is not None or self.game is not None:
+            self._recv(f"Recv {team}_Coach: {text}")
+
+    def _recv(self, line: str) -> None:
         if self.text is not None:
-            self.text.write(f"{self._stamp()}Recv {team}_Coach: {text}\n")
-        self._record_recv(f"Recv {team}_Coach: {text}")
+            self.text.write(f"{self._stamp()}{line}\n")
+        self._record_recv(line)
 
     def _record_recv(self, line: str) -> None:
         """writeTextLog(RECV): with record_messages also a log-board msg in the game log."""

@@ -19,9 +19,10 @@ team's first player that had arrived earlier, and the coach was refused).
 Sends are plain non-blocking ``sendto``: a full socket buffer or a vanished peer never blocks the
 cycle; the datagram is dropped and counted, as a UDP server must. In synch mode, while at most
 ``server.timer.DEFER_MAX_PLAYERS`` players play, the timer sets ``defer``: sends are queued
-and go out, in the order they were made, at the next read or wait (:meth:`Poller.flush`). Nothing is read between a synch step and its think phase, so no client
-can tell, except that a cycle's sense_body, see and think reach it back to back: it wakes once
-a cycle instead of once a datagram, and so does the server's CPU (a wake-up of a client on
+and go out, in the order they were made, at the next read or wait (:meth:`Poller.flush`).
+Nothing is read between a synch step and its think phase, so no client can tell, except that
+a cycle's sense_body, see and think reach it back to back: it wakes once a cycle instead of
+once a datagram, and so does the server's CPU (a wake-up of a client on
 loopback is paid inside the sender's ``sendto``).
 
 A client's own socket is connected to the client's address, as rcssserver's RemoteClient is, so

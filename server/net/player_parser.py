@@ -310,10 +310,7 @@ def parse_player_commands(text: str) -> tuple[tuple[Command, ...], bool]:
     ``_CACHED_LEN`` characters) in bytes, so a flood of distinct or inflated 64 KB texts only
     costs parsing time, not memory.
     """
-    if len(text) > _CACHED_LEN:
-        return _parse(text)
-    hit = _fast(text)
-    return hit if hit is not None else _parse_cached(text)
+    return _parse_cached(text) if len(text) <= _CACHED_LEN else _parse(text)
 
 
 _CACHED_LEN = 512
@@ -364,7 +361,9 @@ def _fast(text: str) -> tuple[tuple[Command, ...], bool] | None:
 
 @lru_cache(maxsize=4096)
 def _parse_cached(text: str) -> tuple[tuple[Command, ...], bool]:
-    return _parse(text)
+    # a text seen before is a cache hit; a fresh one (new floats) takes the fast path first
+    hit = _fast(text)
+    return hit if hit is not None else _parse(text)
 
 
 def _parse(text: str) -> tuple[tuple[Command, ...], bool]:

@@ -546,8 +546,9 @@ def _noise_wind_move(active, ptype, pos, vel, accel, maxrnd, u_r, u_a, u_w, nois
 def inc_ball(world: World, params: PhysicsParams, rng: np.random.Generator) -> None:
     """``MPObject::_inc`` for the ball, on Python floats (one object: numpy's per-call cost dominates)."""
     sp = params.sp
-    b, v, a = world.ball_pos.tolist(), world.ball_vel.tolist(), world.ball_accel.tolist()
-    bx, by, vx, vy, ax, ay = float(b[0]), float(b[1]), float(v[0]), float(v[1]), float(a[0]), float(a[1])
+    bx, by = map(float, world.ball_pos.tolist())
+    vx, vy = map(float, world.ball_vel.tolist())
+    ax, ay = map(float, world.ball_accel.tolist())
     if ax or ay:
         max_a = float(sp.ball_accel_max)
         r = math.sqrt(ax * ax + ay * ay)
