@@ -153,6 +153,8 @@ def test_replay_page_seek_end_next_goal_and_step(tmp_path: Path, chromium) -> No
             assert page.inner_text("#score-l") == "1"
             page.click("#play")  # pause
             assert not page.evaluate("() => window.monitor.playing")
+            # a frame asked for just before the pause may still be on its way: count from it
+            _wait(page, "() => !window.monitor.inFlight && window.monitor.wanted === null")
             at = page.evaluate("() => window.monitor.index")
             page.click("#step")
             _wait(page, f"() => window.monitor.index === {at + 1}")

@@ -26,7 +26,7 @@
   const m = {
     mode: null, field: { stamina_max: 8000, visible_distance: 3, player_size: 0.3,
       ball_size: 0.085, goal_width: 14.02, types: {} },
-    frame: null, log: null, index: 0, playing: false, speed: 1, inFlight: false,
+    frame: null, log: null, index: 0, pending: 0, playing: false, speed: 1, inFlight: false,
     wanted: null, selected: null, msgs: [], unacked: 0,
     colors: COLORS,
     stats: { framesReceived: 0, frameBytes: 0, drawn: 0, fps: 0, lastDrawMs: 0 },
@@ -335,9 +335,17 @@
     i = Math.max(0, Math.min(m.log.n - 1, Math.round(i)));
     if (m.inFlight) { m.wanted = i; return; }
     m.inFlight = true;
+    m.pending = i;
     m.wanted = null;
     m.ws.send(`frame ${i}`);
   }
+  // The frame a step counts from: the last one asked for, not the one on screen. Two quick
+  // clicks of "back" while the first frame is on its way go back two frames, not one.
+  function aimed() {
+    if (m.wanted !== null) return m.wanted;
+    return m.inFlight ? m.pending : m.index;
+  }
+  function stepBy(n) { setPlaying(false); request(aimed() + n); }
   function setPlaying(on) {
     m.playing = on && m.log !== null && m.index < m.log.n - 1;
     $("play").innerHTML = m.playing ? "&#10074;&#10074;" : "&#9654;";
@@ -451,8 +459,8 @@
 
   // ------------------------------------------------------------------ controls
   $("play").onclick = () => setPlaying(!m.playing);
-  $("step").onclick = () => { setPlaying(false); request(m.index + 1); };
-  $("back").onclick = () => { setPlaying(false); request(m.index - 1); };
+  $("step").onclick = () => stepBy(1);
+  $("back").onclick = () => stepBy(-1);
   $("next-goal").onclick = nextGoal;
   $("speed").onchange = (e) => { m.speed = Number(e.target.value) || 1; };
   $("seek").oninput = (e) => request(Number(e.target.value));
@@ -462,8 +470,8 @@
   document.addEventListener("keydown", (e) => {
     if (m.mode !== "replay" || e.target.tagName === "SELECT") return;
     if (e.key === " ") { setPlaying(!m.playing); e.preventDefault(); }
-    else if (e.key === "ArrowRight") { setPlaying(false); request(m.index + 1); }
-    else if (e.key === "ArrowLeft") { setPlaying(false); request(m.index - 1); }
+    else if (e.key === "ArrowRight") stepBy(1);
+    else if (e.key === "ArrowLeft") stepBy(-1);
     else if (e.key === "End") { setPlaying(false); request(m.log ? m.log.n - 1 : 0); }
     else if (e.key === "Home") { setPlaying(false); request(0); }
     else if (e.key === "g" || e.key === "G") nextGoal();
