@@ -120,6 +120,7 @@ class Stadium:
         physics.init_weather(self.world, sp, self.rng)
         self.commands = Commands.blank()
         self._spare_commands: Commands | None = None
+        self._game_cycles: tuple[Any, int] | None = None  # (sp, nr_normal_halfs x half)
         self.poller = Poller(on_error=self._handler_error)
         self._commands_applied = False
         self.alive = True
@@ -498,8 +499,9 @@ class Stadium:
         elif not terminated and client.version >= 8.0:
             self.send(client, "(warning message_not_null_terminated)")
         if isinstance(client, PlayerClient):
-            team = self.world.team_names[int(SLOT_SIDE[client.slot])]
-            self.logger.recv_player(str(team), client.slot % TEAM_SIZE + 1, text)
+            if self.logger.logging:
+                team = self.world.team_names[int(SLOT_SIDE[client.slot])]
+                self.logger.recv_player(str(team), client.slot % TEAM_SIZE + 1, text)
             cmds, bad = parse_player_commands(text)
             for cmd in cmds:
                 if not client.connected:
@@ -802,9 +804,13 @@ class Stadium:
                      commands_applied=applied)
         self._spare_commands = cmds  # blanked and reused at the next step (Commands.reset)
         w = self.world
-        game = int(self.sp.nr_normal_halfs) * half_time_cycles(self.sp)
-        if w.stoppage_time == 0 and w.time > 0 and game > 0 and w.time % game == 0:
-            self.online_coaches.award_freeform()
+        if w.stoppage_time == 0 and w.time > 0:
+            game = self._game_cycles
+            if game is None or game[0] is not self.sp:
+                sp = self.sp
+                game = self._game_cycles = (sp, int(sp.nr_normal_halfs) * half_time_cycles(sp))
+            if game[1] > 0 and w.time % game[1] == 0:
+                self.online_coaches.award_freeform()
         # Stadium::sendDisp, then checkAutoMode
         self.monitor_hub.send_shows()
         self.logger.write_cycle()

@@ -133,6 +133,11 @@ class GameLogger:
         w = self.st.world
         return f"{w.time},{w.stoppage_time}\t"
 
+    @property
+    def logging(self) -> bool:
+        """Whether a text or game log is open (a learning run has neither)."""
+        return self.text is not None or self.game is not None
+
     def recv_player(self, team: str, unum: int, text: str) -> None:
         if self.text is not None or self.game is not None:  # a learning run logs nothing
             self._recv(f"Recv {team}_{unum}: {text}")

@@ -142,7 +142,12 @@ class Poller:
 
     def _send_now(self, sock: socket.socket, data: bytes, addr: Addr) -> None:
         try:
-            sock.sendto(data, addr)
+            # A client's own socket is connected to its address: ``send`` spares the kernel
+            # a route lookup per datagram and Python the parsing of the address.
+            if sock.fileno() in self._connected:
+                sock.send(data)
+            else:
+                sock.sendto(data, addr)
             self.stats.sent += 1
         except OSError as exc:
             self.stats.send_failed += 1

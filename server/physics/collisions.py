@@ -407,16 +407,11 @@ def inc_players(world: World, params: PhysicsParams, rng: np.random.Generator) -
     """``MPObject::_inc`` for every enabled player: two compiled passes around the draws (noise radii,
     noise directions, wind jitter, in that order), and the exact goal-post code in Python for
     the rare player near a post."""
-    sp = params.sp
-    tan = bool(int(getattr(sp, "team_actuator_noise", 0)))
     maxrnd = params.scratch_maxrnd
     n, n_noise = _accelerate_players(
         world.active, world.ptype, world.pos, world.vel, world.accel, world.body,
         world.body_next, world.neck, world.neck_next, params.t_player_speed_max,
-        float(sp.player_accel_max), float(getattr(sp, "slowness_on_top_for_left_team", 1.0)),
-        float(getattr(sp, "slowness_on_top_for_right_team", 1.0)), float(sp.player_rand),
-        float(sp.prand_factor_l) if tan else 1.0, float(sp.prand_factor_r) if tan else 1.0,
-        tan, maxrnd)
+        *params.consts("accelerate", _accelerate_consts), maxrnd)
     if n == 0:
         return
     if n_noise:
@@ -427,10 +422,10 @@ def inc_players(world: World, params: PhysicsParams, rng: np.random.Generator) -
     wr = float(world.wind_rand)
     u_w = rng.random(2 * n) if wr >= 1.0e-10 else _EMPTY
     near = params.scratch_near
-    gw = float(sp.goal_width)
+    gw, wind_k = params.consts("move", _move_consts)
+    wind = world.wind_vector
     if _noise_wind_move(world.active, world.ptype, world.pos, world.vel, world.accel, maxrnd,
-                        u_r, u_a, u_w, bool(n_noise), wr, float(world.wind_vector[0]),
-                        float(world.wind_vector[1]), float(sp.player_weight) * WIND_WEIGHT,
+                        u_r, u_a, u_w, bool(n_noise), wr, float(wind[0]), float(wind[1]), wind_k,
                         params.t_player_size, params.t_player_decay, gw, near):
         for s in np.flatnonzero(near):
             t = world.ptype[s]
@@ -442,6 +437,20 @@ def inc_players(world: World, params: PhysicsParams, rng: np.random.Generator) -
             if hit:
                 world.collide_post[s] = True
                 world.state[s] |= POST_COLLIDE
+
+
+def _accelerate_consts(sp: Any) -> tuple:
+    """_accelerate_players' scalar parameters, in its order."""
+    tan = bool(int(getattr(sp, "team_actuator_noise", 0)))
+    return (float(sp.player_accel_max), float(getattr(sp, "slowness_on_top_for_left_team", 1.0)),
+            float(getattr(sp, "slowness_on_top_for_right_team", 1.0)), float(sp.player_rand),
+            float(sp.prand_factor_l) if tan else 1.0, float(sp.prand_factor_r) if tan else 1.0,
+            tan)
+
+
+def _move_consts(sp: Any) -> tuple:
+    """(goal width, the players' wind weight) for _noise_wind_move."""
+    return float(sp.goal_width), float(sp.player_weight) * WIND_WEIGHT
 
 
 _EMPTY = np.zeros(0)
@@ -546,20 +555,19 @@ def _noise_wind_move(active, ptype, pos, vel, accel, maxrnd, u_r, u_a, u_w, nois
 def inc_ball(world: World, params: PhysicsParams, rng: np.random.Generator) -> None:
     """``MPObject::_inc`` for the ball, on Python floats (one object: numpy's per-call cost dominates)."""
     sp = params.sp
+    max_a, max_s, ball_rand, size, decay = params.consts("ball", _ball_consts)
     bx, by = map(float, world.ball_pos.tolist())
     vx, vy = map(float, world.ball_vel.tolist())
     ax, ay = map(float, world.ball_accel.tolist())
     if ax or ay:
-        max_a = float(sp.ball_accel_max)
         r = math.sqrt(ax * ax + ay * ay)
         if r > max_a:
             ax, ay = ax * (max_a / r), ay * (max_a / r)
         vx, vy = vx + ax, vy + ay
-        max_s = float(sp.ball_speed_max)
         r = math.sqrt(vx * vx + vy * vy)
         if r > max_s:
             vx, vy = vx * (max_s / r), vy * (max_s / r)
-    maxrnd = float(sp.ball_rand) * math.sqrt(vx * vx + vy * vy)
+    maxrnd = ball_rand * math.sqrt(vx * vx + vy * vy)
     if maxrnd >= 1.0e-10:
         r = maxrnd * float(rng.random())  # uniform(0, maxrnd), which raises for an infinite one
         a = float(rng.uniform(-math.pi, math.pi))
@@ -571,7 +579,6 @@ def inc_ball(world: World, params: PhysicsParams, rng: np.random.Generator) -> N
         k = float(sp.ball_weight) * WIND_WEIGHT
         vx += sp_ * (float(world.wind_vector[0]) + float(jx)) / k
         vy += sp_ * (float(world.wind_vector[1]) + float(jy)) / k
-    size = float(sp.ball_size)
     if abs(abs(bx) - _POST_X) <= 0.06 + size + math.sqrt(vx * vx + vy * vy) + 1e-6:
         pos, vel, _ = _posts(np.array([[bx, by]]), np.array([[vx, vy]]), np.array([size]),
                              float(sp.goal_width), rng)
@@ -579,9 +586,13 @@ def inc_ball(world: World, params: PhysicsParams, rng: np.random.Generator) -> N
         world.ball_pos = pos[0].copy()
     else:
         world.ball_pos = np.array([bx + vx, by + vy])
-    decay = float(sp.ball_decay)
     world.ball_vel = np.array([vx * decay, vy * decay])
     world.ball_accel = np.zeros(2)
+
+
+def _ball_consts(sp: Any) -> tuple:
+    return (float(sp.ball_accel_max), float(sp.ball_speed_max), float(sp.ball_rand),
+            float(sp.ball_size), float(sp.ball_decay))
 
 
 _POST_X = 52.5 - 0.06

@@ -44,6 +44,18 @@ class PhysicsParams:
         self.scratch_hits = np.zeros(NUM_SLOTS, dtype=np.int64)
         self.scratch_pi = np.zeros(NUM_SLOTS * (NUM_SLOTS - 1) // 2, dtype=np.int64)
         self.scratch_pj = np.zeros(NUM_SLOTS * (NUM_SLOTS - 1) // 2, dtype=np.int64)
+        # the scalar arguments each compiled pass takes, read off ``sp`` once (see consts)
+        self._consts: dict[str, tuple] = {}
+
+    def consts(self, name: str, build: Any) -> tuple:
+        """The scalar parameters one compiled pass takes, as ``build(sp)`` made them the first
+        time. Why: a step read some forty server parameters through ``float(getattr(...))``
+        every cycle, which at one player cost more than several of the passes themselves.
+        Like the type arrays, they are read once: a changed parameter needs a new bundle."""
+        hit = self._consts.get(name)
+        if hit is None:
+            hit = self._consts[name] = tuple(build(self.sp))
+        return hit
 
     def get(self, name: str, default: Any) -> Any:
         """A server parameter that older parameter tables may lack."""

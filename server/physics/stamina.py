@@ -19,6 +19,7 @@ turning-noise draws are made between the dash's two passes, ``rng.random`` doubl
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 from numba import njit
@@ -40,27 +41,31 @@ def apply_dash(world: World, params: PhysicsParams, leg_kind: np.ndarray, leg_po
     Counts the dash, sets dash_cycles, pushes the mean of the two legs' accelerations, pays
     stamina and sets the uncommitted body angle (the two-leg turning term, 0 for equal legs).
     Two compiled passes around the turning-noise draws; returns how many players moved."""
-    sp = params.sp
-    tan = bool(int(getattr(sp, "team_actuator_noise", 0)))
-    step = float(sp.dash_angle_step)
+    k = params.consts("dash", _dash_consts)
     omega = params.scratch_omega
     rand = params.scratch_rand
     n, n_draws = _dash_kernel(
         world.active, world.kick_cycles, world.tackle_cycles, world.foul_cycles, leg_kind,
         leg_power, leg_dir, world.body, world.ptype, world.vel, world.accel, world.pos,
         world.stamina, world.effort, world.consumed_stamina, world.dash_count, world.dash_cycles,
-        params.t_extra_stamina, params.t_dash_power_rate, params.t_player_size,
-        float(sp.min_dash_power), float(sp.max_dash_power), float(sp.min_dash_angle),
-        float(sp.max_dash_angle), step, step >= 1e-10, float(sp.back_dash_rate),
-        float(sp.side_dash_rate), float(getattr(sp, "slowness_on_top_for_left_team", 1.0)),
-        float(getattr(sp, "slowness_on_top_for_right_team", 1.0)), float(sp.player_rand),
-        float(sp.prand_factor_l) if tan else 1.0, float(sp.prand_factor_r) if tan else 1.0,
-        tan, world.play_mode not in ("before_kick_off", "time_over"), omega, rand)
+        params.t_extra_stamina, params.t_dash_power_rate, params.t_player_size, *k,
+        world.play_mode not in ("before_kick_off", "time_over"), omega, rand)
     if n:
         u = rng.random(n_draws) if n_draws else _EMPTY
-        _dash_turn_kernel(world.body, world.body_next, omega, rand, float(sp.player_rand) > 0.0,
-                          u)
+        _dash_turn_kernel(world.body, world.body_next, omega, rand, k[10] > 0.0, u)
     return n
+
+
+def _dash_consts(sp: Any) -> tuple:
+    """_dash_kernel's scalar parameters, in its order (player_rand at index 10)."""
+    tan = bool(int(getattr(sp, "team_actuator_noise", 0)))
+    step = float(sp.dash_angle_step)
+    return (float(sp.min_dash_power), float(sp.max_dash_power), float(sp.min_dash_angle),
+            float(sp.max_dash_angle), step, step >= 1e-10, float(sp.back_dash_rate),
+            float(sp.side_dash_rate), float(getattr(sp, "slowness_on_top_for_left_team", 1.0)),
+            float(getattr(sp, "slowness_on_top_for_right_team", 1.0)), float(sp.player_rand),
+            float(sp.prand_factor_l) if tan else 1.0, float(sp.prand_factor_r) if tan else 1.0,
+            tan)
 
 
 _EMPTY = np.zeros(0)
@@ -193,15 +198,18 @@ def _dash_turn_kernel(body, body_next, omega, rand, noisy, u):  # pragma: no cov
 def update_stamina(world: World, params: PhysicsParams) -> None:
     """``Player::updateStamina`` and the catch-ban / hear parts of ``updateCapacity`` for every
     enabled player (one compiled pass, :func:`_update_stamina_kernel`)."""
-    sp = params.sp
     _update_stamina_kernel(
         world.active, world.ptype, world.stamina, world.recovery, world.effort, world.capacity,
         world.hear_capacity_teammate, world.hear_capacity_opponent, world.catch_ban,
         params.t_effort_min, params.t_effort_max, params.t_stamina_inc_max,
-        float(sp.stamina_max), float(sp.recover_dec_thr), float(sp.recover_min),
-        float(sp.recover_dec), float(sp.effort_dec_thr), float(sp.effort_dec),
-        float(sp.effort_inc_thr), float(sp.effort_inc), float(sp.stamina_capacity) >= 0.0,
-        int(sp.hear_max), int(sp.hear_inc))
+        *params.consts("stamina", _stamina_consts))
+
+
+def _stamina_consts(sp: Any) -> tuple:
+    return (float(sp.stamina_max), float(sp.recover_dec_thr), float(sp.recover_min),
+            float(sp.recover_dec), float(sp.effort_dec_thr), float(sp.effort_dec),
+            float(sp.effort_inc_thr), float(sp.effort_inc), float(sp.stamina_capacity) >= 0.0,
+            int(sp.hear_max), int(sp.hear_inc))
 
 
 @njit(cache=True)

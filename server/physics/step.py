@@ -92,7 +92,6 @@ def apply_commands(world: World, commands: C.Commands, rng: np.random.Generator,
 
     Dashes are only recorded by rcssserver's legs at this point; :func:`step` applies them.
     """
-    sp = params.sp
     active = world.active
     kind = params.scratch_kind
     counts = params.scratch_counts
@@ -123,18 +122,28 @@ def apply_commands(world: World, commands: C.Commands, rng: np.random.Generator,
             k = np.array(queued[C.KICK], dtype=np.int64)
             kick(world, params, k, commands.arg1[k], commands.arg2[k], body_rad, rng, referee)
     if present & (1 << C.TURN):
-        tan = bool(int(getattr(sp, "team_actuator_noise", 0)))
-        r_l = float(sp.player_rand) * (float(sp.prand_factor_l) if tan else 1.0)
-        r_r = float(sp.player_rand) * (float(sp.prand_factor_r) if tan else 1.0)
+        minmoment, maxmoment, r_l, r_r = params.consts("turn", _turn_consts)
         draws = (counts[2 * C.TURN] if 2.0 * r_l >= 1e-10 else 0) + (
             counts[2 * C.TURN + 1] if 2.0 * r_r >= 1e-10 else 0)
         _turn_kernel(kind, commands.arg1, body, world.vel, world.ptype, world.body_next,
-                     world.turn_count, params.t_inertia_moment, float(sp.minmoment),
-                     float(sp.maxmoment), r_l, r_r, rng.random(draws) if draws else _EMPTY)
+                     world.turn_count, params.t_inertia_moment, minmoment, maxmoment, r_l, r_r,
+                     rng.random(draws) if draws else _EMPTY)
     _turn_neck_kernel(active, commands.turn_neck_moment, world.neck, world.neck_next,
-                      world.turn_neck_count, float(sp.minneckmoment), float(sp.maxneckmoment),
-                      float(sp.minneckang) * DEG2RAD, float(sp.maxneckang) * DEG2RAD)
+                      world.turn_neck_count, *params.consts("turn_neck", _turn_neck_consts))
     _apply_minor(world, commands, params, active)
+
+
+def _turn_consts(sp: Any) -> tuple:
+    """(minmoment, maxmoment, the left and right teams' turn noise) for _turn_kernel."""
+    tan = bool(int(getattr(sp, "team_actuator_noise", 0)))
+    return (float(sp.minmoment), float(sp.maxmoment),
+            float(sp.player_rand) * (float(sp.prand_factor_l) if tan else 1.0),
+            float(sp.player_rand) * (float(sp.prand_factor_r) if tan else 1.0))
+
+
+def _turn_neck_consts(sp: Any) -> tuple:
+    return (float(sp.minneckmoment), float(sp.maxneckmoment), float(sp.minneckang) * DEG2RAD,
+            float(sp.maxneckang) * DEG2RAD)
 
 
 _EMPTY = np.zeros(0)

@@ -270,6 +270,7 @@ def _render_key(key: tuple) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndar
     """The slot and template arrays for one set of receivers and versions, kept: the same set
     comes back every cycle, and building them was most of the Python around the kernel."""
     slots, vers = key
+    vers = tuple(float(v) for v in vers)
     distinct = tuple(dict.fromkeys(vers))
     pool, off = _pool(distinct)
     tpl = np.array([distinct.index(v) for v in vers], dtype=np.int64)
@@ -287,11 +288,9 @@ def sense_body_messages(
     if n == 0:
         return []
     w = world
-    if isinstance(versions, (int, float)):
-        vers = (float(versions),) * n
-    else:
-        vers = tuple(float(v) for v in versions)
-    key = (tuple(int(s) for s in slots), vers)
+    # ints and floats of equal value are equal keys, numpy's too: no per-item conversion
+    vers = (versions,) * n if isinstance(versions, (int, float)) else tuple(versions)
+    key = (tuple(slots), vers)
     hit = _RENDER_KEYS.get(key)
     if hit is None:
         hit = _render_key(key)

@@ -44,10 +44,10 @@ class SensorHub:
         due = [c for c in clients if st.world.active[c.slot] and c.connected]
         texts = body_sensor.sense_body_messages(st.world, [c.slot for c in due],
                                                [c.version for c in due], sp) if due else []
+        full = (sp.fullstate_l, sp.fullstate_r)
         for c, text in zip(due, texts, strict=True):
             st.send(c, text)
-            side = int(SLOT_SIDE[c.slot])
-            if (side == 0 and sp.fullstate_l) or (side == 1 and sp.fullstate_r):
+            if full[SLOT_SIDE[c.slot]]:
                 st.send(c, fullstate.fullstate_message(st.world, c.slot, c.version, sp))
         reset_collision_flags(st.world)
         self.audio.new_cycle(st)
@@ -76,10 +76,10 @@ class SensorHub:
             return
         if len(due) > 1:
             due = [due[i] for i in st.rng.permutation(len(due)).tolist()]
-        texts = vision.see_messages_world(
-            w, [c.slot for c in due], [c.version for c in due], st.sp, st.rng,
-            visible_angles=[self.visible_angle(c) for c in due],
-            gaussian=[c.gaussian_see for c in due],
+        texts = vision.see_for(
+            w, tuple([int(c.slot) for c in due]), tuple([float(c.version) for c in due]),
+            tuple([self.visible_angle(c) for c in due]),
+            tuple([bool(c.gaussian_see) for c in due]), st.sp, st.rng,
         )
         for c, text in zip(due, texts, strict=True):
             st.send(c, text)

@@ -550,10 +550,21 @@ def see_messages_world(
         va_t = tuple(va.tolist())
     else:
         va_t = _floats(visible_angles, n)
+    return see_for(w, slot_t, _floats(versions, n), va_t, _bools(gaussian, n), sp, rng, order)
+
+
+def see_for(world: object, slot_t: tuple[int, ...], ver_t: tuple[float, ...],
+            va_t: tuple[float, ...], gs_t: tuple[bool, ...], sp: object,
+            rng: np.random.Generator, order: Sequence[int] | None = None) -> list[str]:
+    """:func:`see_messages_world` for a caller that has the observers as tuples of Python
+    numbers already (the server's sensor hub, every see tick). Why: turning the lists into
+    tuples and looking the parameters up again cost more than the kernel at one player."""
+    w = world
+    n = len(slot_t)
+    params, rates = _see_params(sp)
     duration = int(getattr(sp, "point_to_duration", 20)) if sp is not None else 20
     names, opp = _world_names(w, sp)
-    key = (slot_t, _floats(versions, n), va_t, _bools(gaussian, n), params.visible_angle, names,
-           opp, tuple(w.goalie.tolist()))
+    key = (slot_t, ver_t, va_t, gs_t, params.visible_angle, names, opp, tuple(w.goalie.tolist()))
     obs = _OBSERVERS.get(key)
     if obs is None:
         obs = _observers(key)
@@ -561,9 +572,6 @@ def see_messages_world(
     time = int(w.time)
     seed = int(rng.integers(0, 2**32 - 1))
     tids, vals, n_items, n_vals = _buffers(n)
-    rates = _RATES.get(params)
-    if rates is None:
-        rates = _RATES[params] = params.rates
     out_buf, out_len = _text_buffers(n)
     k_.see_text_world(
         s, ver, half, w.view_quality, gs, w.focus_dist, w.focus_dir, w.pos, w.vel, w.body,
@@ -574,7 +582,35 @@ def see_messages_world(
         _MAX_OBS, params.visible_distance, seed, FEATURE_VERSIONS, tids, vals, n_items, n_vals,
         time, cfg, pool, offsets, out_buf, out_len,
     )
-    return _texts(time, n, key[3], tables, cfg, tids, vals, n_items, n_vals, out_buf, out_len)
+    if not any(gs_t):
+        lens = out_len.tolist()
+        return [out_buf[r, :lens[r]].tobytes().decode("latin-1") for r in range(n)]
+    return _texts(time, n, gs_t, tables, cfg, tids, vals, n_items, n_vals, out_buf, out_len)
+
+
+_SEE_PARAMS_OF: dict[tuple, tuple[SeeParams, tuple[np.ndarray, np.ndarray]]] = {}
+
+
+def _see_params(sp: object) -> tuple[SeeParams, tuple[np.ndarray, np.ndarray]]:
+    """The see parameters of ``sp`` with their noise-rate arrays, looked up by the eight values
+    (one C call for the server's parameter object): hashing the frozen dataclass to find its
+    rates cost as much as the rest of the lookup."""
+    try:
+        raw = _GET_SEE_PARAMS(sp) if sp is not None else None
+    except AttributeError:
+        raw = None
+    hit = _SEE_PARAMS_OF.get(raw) if raw is not None else None
+    if hit is None:
+        params = SeeParams.from_server_params(sp)
+        rates = _RATES.get(params)
+        if rates is None:
+            rates = _RATES[params] = params.rates
+        hit = (params, rates)
+        if raw is not None:
+            if len(_SEE_PARAMS_OF) > 64:
+                _SEE_PARAMS_OF.clear()
+            _SEE_PARAMS_OF[raw] = hit
+    return hit
 
 
 _OBSERVERS: dict[tuple, tuple] = {}
