@@ -480,11 +480,13 @@ class Stadium:
 
     # ------------------------------------------------------------------ client datagrams
     def _client_handler(self, client: Client) -> Callable[[bytes, Addr], None]:
-        def handle(data: bytes, addr: Addr) -> None:
+        def handle(data: bytes, addr: Addr) -> bool:
             if addr != client.addr:
                 client.foreign_datagrams += 1
-                return
+                return False
+            was_done = client.done
             self._client_message(client, data)
+            return client.done and not was_done  # its (done): see Poller.drain
 
         return handle
 
@@ -523,8 +525,11 @@ class Stadium:
     def _player_command(self, c: PlayerClient, cmd: Command) -> None:
         slot = c.slot
         name, args = cmd
+        if name == "done":  # every player's last word of a synch cycle: first, and allowed off
+            c.done = True   # the field too
+            return
         w = self.world
-        if not w.active[slot] and name != "done":
+        if not w.active[slot]:
             return
         if name == "dash":
             self.commands.dash(slot, args[0], args[1] if len(args) > 1 else 0.0)
@@ -568,8 +573,6 @@ class Stadium:
                 c.set_compression(args[0])
         elif name == "bye":
             self.disconnect(c)
-        elif name == "done":
-            c.done = True
         elif name == "pointto":
             on, dist, direction = args
             self.commands.pointto(slot, dist if on else None, direction)

@@ -43,7 +43,7 @@ from dataclasses import dataclass, field
 import trio
 
 Addr = tuple[str, int]
-Handler = Callable[[bytes, Addr], None]
+Handler = Callable[[bytes, Addr], bool | None]  # True: the client's (done) (see Poller.drain)
 
 MAX_DATAGRAM = 8192
 DRAIN_BUDGET = 500  # datagrams read per drain: see the module docstring
@@ -179,9 +179,12 @@ class Poller:
         """Read every datagram waiting on any socket now; return how many were handled.
 
         ``ready``: the events a :meth:`block` just returned. Then those sockets are read (each
-        until it is empty, as always) and the drain ends without asking epoll again: the
-        synch think phase blocks again right after, which returns at once if more has come.
-        That saves two ``epoll_wait`` calls a cycle that found what was already known.
+        until it is empty, or until its client's ``(done)``) and the drain ends without asking
+        epoll again: the synch think phase blocks again right after, which returns at once if
+        more has come. That saves two ``epoll_wait`` calls a cycle that found what was already
+        known, and, once a client has said ``(done)``, the read that would only have found its
+        socket empty (a datagram it sent after its ``(done)`` is read at the next read, as it
+        is whenever it comes a moment later).
         """
         self.flush()
         handled = 0
@@ -223,13 +226,14 @@ class Poller:
                             continue
                         break
                     self.stats.received += 1
+                    done = False
                     if not data:
                         self.stats.empty += 1
                     elif len(data) > MAX_DATAGRAM:
                         self.stats.oversized += 1
                     else:
                         try:
-                            handler(data, addr)
+                            done = handler(data, addr)
                         except Exception as exc:  # noqa: BLE001 - one bad datagram never stops the game
                             self.stats.handler_errors += 1
                             if self.on_error is not None:
@@ -241,6 +245,8 @@ class Poller:
                     if budget <= 0:
                         self._resume = order.get(fd, (99, 0))
                         return handled
+                    if done is True and not repoll:
+                        break
             if not repoll:
                 return handled
 
