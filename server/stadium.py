@@ -178,7 +178,10 @@ class Stadium:
     # ------------------------------------------------------------------ sending
     def send(self, client: Client, text: str) -> None:
         if client.connected:
-            self.poller.send(client.sock, client.wire(datagram(text)), client.addr)
+            data = datagram(text)
+            if client.compression >= 0:
+                data = client.wire(data)
+            self.poller.send(client.sock, data, client.addr)
 
     def send_raw(self, sock: Any, text: str, addr: Addr) -> None:
         self.poller.send(sock, datagram(text), addr)

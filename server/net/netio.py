@@ -134,11 +134,22 @@ class Poller:
         """Send what ``defer`` queued, in order."""
         if self._queue:
             queue, self._queue = self._queue, []
-            for sock, data, addr in queue:
-                if sock.fileno() < 0:  # closed while its datagram was queued: it has gone
+            connected = self._connected
+            sent = 0
+            for sock, data, addr in queue:  # _send_now, written out: a dozen sends a cycle
+                fd = sock.fileno()
+                if fd < 0:  # closed while its datagram was queued: it has gone
                     self.stats.send_failed += 1
                     continue
-                self._send_now(sock, data, addr)
+                try:
+                    if fd in connected:
+                        sock.send(data)
+                    else:
+                        sock.sendto(data, addr)
+                    sent += 1
+                except OSError as exc:
+                    self._send_failed(sock, exc)
+            self.stats.sent += sent
 
     def _send_now(self, sock: socket.socket, data: bytes, addr: Addr) -> None:
         try:
@@ -150,12 +161,15 @@ class Poller:
                 sock.sendto(data, addr)
             self.stats.sent += 1
         except OSError as exc:
-            self.stats.send_failed += 1
-            # Linux reports an ICMP error on an *unconnected* socket too (udp(7)): an init port
-            # that answered a client since killed must not be taken for a vanished client, or
-            # it is read no more and nobody can connect (seen in the soak's real-time kill).
-            if exc.errno == errno.ECONNREFUSED and sock.fileno() in self._connected:
-                self._refuse(sock)
+            self._send_failed(sock, exc)
+
+    def _send_failed(self, sock: socket.socket, exc: OSError) -> None:
+        self.stats.send_failed += 1
+        # Linux reports an ICMP error on an *unconnected* socket too (udp(7)): an init port
+        # that answered a client since killed must not be taken for a vanished client, or
+        # it is read no more and nobody can connect (seen in the soak's real-time kill).
+        if exc.errno == errno.ECONNREFUSED and sock.fileno() in self._connected:
+            self._refuse(sock)
 
     def _refuse(self, sock: socket.socket) -> None:
         """The peer of a connected socket has gone: stop reading it, report it once."""
