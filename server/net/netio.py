@@ -134,6 +134,8 @@ class Poller:
         """Send what ``defer`` queued, in order."""
         if self._queue:
             queue, self._queue = self._queue, []
+            if len(queue) > 2:
+                queue = _by_socket(queue)
             connected = self._connected
             sent = 0
             for sock, data, addr in queue:  # _send_now, written out: a dozen sends a cycle
@@ -288,3 +290,28 @@ class Poller:
         for sock, _ in list(self._handlers.values()):
             self.close_socket(sock)
         self._ep.close()
+
+
+def _by_socket(queue: list[tuple[socket.socket, bytes, Addr]]
+               ) -> list[tuple[socket.socket, bytes, Addr]]:
+    """The queued sends grouped by socket, each socket's in the order they were made, the
+    sockets in the order of their first datagram.
+
+    Why: a synch cycle queues every player's sense_body, then every see, then every think.
+    Sent in that order, the first sense_body wakes its client, which on a busy machine takes
+    the CPU from the server (or finds its see not there yet and sleeps again) while the other
+    datagrams wait. Grouped, a client gets its whole cycle back to back and wakes once. What
+    one client receives, and in which order, is the same: only the interleaving between
+    different clients' sockets changes, which no client can see.
+    """
+    groups: dict[socket.socket, list[tuple[socket.socket, bytes, Addr]]] = {}
+    for item in queue:
+        g = groups.get(item[0])
+        if g is None:
+            groups[item[0]] = [item]
+        else:
+            g.append(item)
+    if len(groups) == 1 or len(groups) == len(queue):
+        return queue
+    return [item for g in groups.values() for item in g]
+

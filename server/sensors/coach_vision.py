@@ -14,7 +14,7 @@ from __future__ import annotations
 import math
 
 from protocol.numfmt import fmt
-from server.physics.vecmath import int_cast, rint_int
+from server.physics.vecmath import INT_INDEFINITE, int_cast, rint_int
 from server.physics.world import (
     CARD_RED,
     CARD_YELLOW,
@@ -56,6 +56,24 @@ def _angle(deg: float, version: float) -> str:
     return str(int_cast(deg))
 
 
+_INDEFINITE = str(INT_INDEFINITE)
+
+
+def _rint_texts(values: list[float]) -> list[str]:
+    """``_angle(v, version >= 7)`` of each value in one call: ``round`` is rint (half to
+    even) and exact for a float, so a finite angle in int's range is ``str(round(v))``;
+    anything else is x86's INT_MIN, as :func:`rint_int` says. Why: six function calls per
+    player in the trainer's see_global, every cycle."""
+    out = []
+    for v in values:
+        if v - v == 0.0:  # finite: nan - nan and inf - inf are nan
+            n = round(v)
+            out.append(str(n) if -0x80000000 <= n < 0x80000000 else _INDEFINITE)
+        else:
+            out.append(_INDEFINITE)
+    return out
+
+
 _G4 = "%g %g %g %g"
 
 
@@ -82,54 +100,66 @@ def _objects(world: World, version: float, look: bool, point_to_duration: int) -
     slots = world.active.nonzero()[0].tolist()
     if not slots:
         return parts
-    pos, vel = world.pos.tolist(), world.vel.tolist()
-    body, neck = world.body.tolist(), world.neck.tolist()
-    arm_timer, arm_dest = world.arm_timer.tolist(), world.arm_dest.tolist()
-    tackle, kick = world.tackle_cycles.tolist(), world.kick_cycles.tolist()
-    foul, card = world.foul_cycles.tolist(), world.card.tolist()
+    rows = _rows(world, slots)
     # Which sender formats this: see_global uses the client's version; look uses one
     # version lower in rcssserver's class hierarchy (V13 looks like V8, V8 like V1).
     style = 1 if version < 8 else (8 if version < 13 else 13)
     if look:
         style = 1 if style < 13 else 8
     names = _player_names(world, version)
-    for slot in slots:
-        p = pos[slot]
-        pv = vel[slot]
+    if short:  # from v7 the angles are rounded: all of them in one pass (see _rint_texts)
+        body_t = _rint_texts([r[4] for r in rows])
+        neck_t = _rint_texts([r[5] for r in rows])
+    for i, slot in enumerate(slots):
+        x, y, vx, vy, body, neck, arm_timer, tackle, kick, foul, card = rows[i]
         if short:
-            x, y, vx, vy = p[0], p[1], pv[0], pv[1]
             # no NaN (x == x): C's %g and Python's agree, and one % is a quarter of four fmt
             nums = (_G4 % (x, y, vx, vy) if x == x and y == y and vx == vx and vy == vy
                     else f"{fmt(x)} {fmt(y)} {fmt(vx)} {fmt(vy)}")
-            text = (
-                f" ({names[slot]} {nums} {_angle(body[slot], version)} "
-                f"{_angle(neck[slot], version)}"
-            )
+            text = f" ({names[slot]} {nums} {body_t[i]} {neck_t[i]}"
         else:  # SerializerCoachStdv1: the angles before the velocity
             text = (
-                f" ({names[slot]} {fmt(p[0])} {fmt(p[1])} "
-                f"{_angle(body[slot], version)} {_angle(neck[slot], version)} "
-                f"{fmt(pv[0])} {fmt(pv[1])}"
+                f" ({names[slot]} {fmt(x)} {fmt(y)} "
+                f"{_angle(body, version)} {_angle(neck, version)} "
+                f"{fmt(vx)} {fmt(vy)}"
             )
         if style >= 8:
-            pointing = arm_timer[slot] < point_to_duration
+            pointing = arm_timer < point_to_duration
             if pointing:
-                text += " " + _point_dir(arm_dest[slot][0], arm_dest[slot][1], p[0], p[1])
+                dest = world.arm_dest
+                text += " " + _point_dir(dest.item(slot, 0), dest.item(slot, 1), x, y)
             # rcssserver asks the Player, not its state bits: isTackling() is
             # tackle_cycles > 0, kicked() is kick_cycles >= 0.
-            if tackle[slot] > 0:
+            if tackle > 0:
                 text += " t"
-            elif style >= 13 and kick[slot] >= 0:
+            elif style >= 13 and kick >= 0:
                 text += " k"
-            elif style >= 13 and version >= 14 and not pointing and foul[slot] > 0:
+            elif style >= 13 and version >= 14 and not pointing and foul > 0:
                 text += " f"
             if style >= 13 and version >= 14:
-                if card[slot] == CARD_RED:
+                if card == CARD_RED:
                     text += " r"
-                elif card[slot] == CARD_YELLOW:
+                elif card == CARD_YELLOW:
                     text += " y"
         parts.append(text + ")")
     return parts
+
+
+def _rows(world: World, slots: list[int]) -> list[tuple]:
+    """(x, y, vx, vy, body, neck, arm_timer, tackle, kick, foul, card) of each slot, as Python
+    numbers. Why two ways: ``tolist`` converts all 22 slots of a dozen arrays (9 us), which
+    for the few players of a training run costs three times reading theirs one by one."""
+    w = world
+    pos, vel, body, neck = w.pos, w.vel, w.body, w.neck
+    arm, tackle, kick, foul, card = w.arm_timer, w.tackle_cycles, w.kick_cycles, w.foul_cycles, w.card
+    if len(slots) <= 6:
+        return [(pos.item(s, 0), pos.item(s, 1), vel.item(s, 0), vel.item(s, 1), body.item(s),
+                 neck.item(s), arm.item(s), tackle.item(s), kick.item(s), foul.item(s),
+                 card.item(s)) for s in slots]
+    p, v, b, n = pos.tolist(), vel.tolist(), body.tolist(), neck.tolist()
+    a, t, k, f, c = arm.tolist(), tackle.tolist(), kick.tolist(), foul.tolist(), card.tolist()
+    return [(p[s][0], p[s][1], v[s][0], v[s][1], b[s], n[s], a[s], t[s], k[s], f[s], c[s])
+            for s in slots]
 
 
 def see_global_message(world: World, version: float, point_to_duration: int) -> str:
