@@ -494,10 +494,14 @@ class Stadium:
         return handle
 
     def _client_message(self, client: Client, data: bytes) -> None:
-        data = client.unwire(data)
+        if client.compression >= 0:
+            data = client.unwire(data)
         if not data:
             return
-        text, terminated = _decode(data)
+        if data[-1] == 0 and data.find(b"\0") == len(data) - 1:  # the usual: one NUL, at the end
+            text, terminated = data[:-1].decode("latin-1"), True
+        else:
+            text, terminated = _decode(data)
         if not terminated and isinstance(client, MonitorClient):
             if client.version < 0 or client.version >= 2.0:  # Monitor::parseMsg: on its board
                 self.monitor_hub.send_msg(client, 1, "(warning message_not_null_terminated)")
