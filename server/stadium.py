@@ -120,6 +120,7 @@ class Stadium:
         physics.init_weather(self.world, sp, self.rng)
         self.commands = Commands.blank()
         self._spare_commands: Commands | None = None
+        self._by_slot: list[PlayerClient] | None = None  # players_by_slot(), until one comes or goes
         self._game_cycles: tuple[Any, int] | None = None  # (sp, nr_normal_halfs x half)
         self.poller = Poller(on_error=self._handler_error)
         self._commands_applied = False
@@ -178,17 +179,22 @@ class Stadium:
     # ------------------------------------------------------------------ sending
     def send(self, client: Client, text: str) -> None:
         if client.connected:
-            data = datagram(text)
+            data = text.encode("latin-1", errors="replace") + b"\0"  # datagram(text), inline
             if client.compression >= 0:
                 data = client.wire(data)
-            self.poller.send(client.sock, data, client.addr)
+            poller = self.poller
+            if poller.defer:  # Poller.send, inline: a dozen sends a cycle
+                poller.queue(client.sock, data, client.addr)
+            else:
+                poller.send(client.sock, data, client.addr)
 
     def send_raw(self, sock: Any, text: str, addr: Addr) -> None:
         self.poller.send(sock, datagram(text), addr)
 
     def recv(self, ready: list[tuple[int, int]] | None = None) -> int:
         n = self.poller.drain(ready)
-        self.remove_disconnected_clients()
+        if self.poller.refused:
+            self.remove_disconnected_clients()
         return n
 
     # ------------------------------------------------------------------ init ports
@@ -334,6 +340,7 @@ class Stadium:
         enable_player(self.world, slot, self.sp, self.player_types, 0, goalie)
         self.world.version[slot] = version  # the tackle model differs before v12
         self.players[slot] = client
+        self._by_slot = None
         self._addr_map["player"][addr] = client
         self.logger.recv_player(team, unum, self._init_text)
         self.send(client, f"(init {_SIDE_CHAR[side]} {unum} {self.world.play_mode})")
@@ -367,6 +374,7 @@ class Stadium:
         self.world.active[slot] = True
         self.world.version[slot] = version
         self.players[slot] = client
+        self._by_slot = None
         self._addr_map["player"][addr] = client
         self.send(client, f"(reconnect {_SIDE_CHAR[side]} {self.world.play_mode})")
         for text in player_init_messages(version, self.sp, self.pp, self.player_types):
@@ -432,6 +440,7 @@ class Stadium:
         if isinstance(client, PlayerClient):
             if self.players.get(client.slot) is client:
                 del self.players[client.slot]
+                self._by_slot = None
             self.sensors.audio.forget(client.slot)
         elif isinstance(client, MonitorClient):
             if client in self.monitors:
@@ -846,10 +855,10 @@ class Stadium:
         self.sensors.send_all_sense_body(self._shuffled_players())
 
     def send_visuals(self) -> None:
-        self.sensors.send_visuals([self.players[s] for s in sorted(self.players)], synch=False)
+        self.sensors.send_visuals(self.players_by_slot(), synch=False)
 
     def send_synch_visuals(self) -> None:
-        self.sensors.send_visuals([self.players[s] for s in sorted(self.players)], synch=True)
+        self.sensors.send_visuals(self.players_by_slot(), synch=True)
 
     def send_coach_messages(self) -> None:
         w = self.world
@@ -860,8 +869,16 @@ class Stadium:
             if coach is not None and coach.eye:
                 self.send(coach, coach_vision.see_global_message(w, coach.version, ptd))
 
+    def players_by_slot(self) -> list[PlayerClient]:
+        """The connected players in slot order, kept until one comes or goes (three of a
+        cycle's phases walk them). Not to be changed by the caller."""
+        hit = self._by_slot
+        if hit is None:
+            hit = self._by_slot = [self.players[s] for s in sorted(self.players)]
+        return hit
+
     def _shuffled_players(self) -> list[PlayerClient]:
-        clients = [self.players[s] for s in sorted(self.players)]
+        clients = self.players_by_slot()
         if len(clients) < 2:
             return clients  # a permutation of one draws nothing: the stream is the same
         return [clients[i] for i in self.rng.permutation(len(clients)).tolist()]
@@ -869,8 +886,8 @@ class Stadium:
     def think_targets(self) -> list[Client]:
         """Who gets ``(think)`` and must answer ``(done)``: every enabled player, and eye-on
         online coaches and trainer."""
-        out: list[Client] = [self.players[s] for s in sorted(self.players)
-                             if self.world.active[s]]
+        active = self.world.active
+        out: list[Client] = [c for c in self.players_by_slot() if active[c.slot]]
         out += [c for c in self.olcoaches if c is not None and c.eye]
         if self.trainer is not None and self.trainer.eye:
             out.append(self.trainer)

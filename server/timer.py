@@ -49,11 +49,15 @@ def _run(stadium: Stadium, phase: Any) -> None:
     try:
         phase()
     except Exception as exc:  # noqa: BLE001 - one broken phase never stops the server
-        key = f"{type(exc).__name__}: {exc}"
-        if key not in stadium._errors_seen:
-            stadium._errors_seen.add(key)
-            stadium.log(f"error in cycle phase {phase.__name__} at {stadium.world.time}: "
-                        f"{key} (the game goes on)")
+        _phase_failed(stadium, phase, exc)
+
+
+def _phase_failed(stadium: Stadium, phase: Any, exc: Exception) -> None:
+    key = f"{type(exc).__name__}: {exc}"
+    if key not in stadium._errors_seen:
+        stadium._errors_seen.add(key)
+        stadium.log(f"error in cycle phase {phase.__name__} at {stadium.world.time}: "
+                    f"{key} (the game goes on)")
 
 
 class _Schedule:
@@ -243,7 +247,10 @@ async def think_phase(stadium: Stadium, state: dict[str, float]) -> bool:
     while True:
         if ready is None or ready:
             stadium.recv(ready)
-        if all(c.done or not c.connected for c in targets):
+        for c in targets:  # all(c.done or not c.connected ...), without a generator a pass
+            if not c.done and c.connected:
+                break
+        else:
             state["missed"] = 0
             # Yield to trio now and then even when nobody is waited for (no clients: the
             # loop would otherwise never give the signal watcher a chance).
@@ -312,23 +319,38 @@ async def run_synch(stadium: Stadium, max_cycles: int | None = None, *,
 async def _run_plan(stadium: Stadium, plan: tuple[Plan, Plan], state: dict[str, float],
                     max_cycles: int | None) -> None:
     """run_synch's loop over a :func:`synch_plan`: the same phases at the same ticks, in the
-    same order, with the same checks between them."""
+    same order, with the same checks between them.
+
+    Each tick's phases are looked up once, as bound methods, with whether one of them is the
+    step; a tick where nothing fires and nobody thinks is passed over. Why: the timer's own
+    calls (a lookup, ``_run`` and ``_set_defer`` per phase and tick) were a tenth of the
+    Python calls of a training cycle.
+    """
     steps = 0
-    period = plan[0]
+    poller = stadium.poller
+    first, repeat = ([(tuple(getattr(stadium, n) for n in fired), "new_simulator_step" in fired,
+                       think) for fired, think in period] for period in plan)
+    period = first
     while True:
-        for fired, think in period:
+        for phases, stepping, think in period:
             if not stadium.alive:
                 return
-            _set_defer(stadium)
-            for name in fired:
-                _run(stadium, getattr(stadium, name))
-                if name == "new_simulator_step":
-                    steps += 1
-            if max_cycles is not None and steps >= max_cycles:
-                return
+            if not phases and not think:
+                continue
+            if (len(stadium.players) <= DEFER_MAX_PLAYERS) != poller.defer:
+                _set_defer(stadium)
+            for phase in phases:
+                try:
+                    phase()
+                except Exception as exc:  # noqa: BLE001 - as in _run
+                    _phase_failed(stadium, phase, exc)
+            if stepping:
+                steps += 1
+                if max_cycles is not None and steps >= max_cycles:
+                    return
             if think:
                 await _think(stadium, state)
-        period = plan[1]
+        period = repeat
 
 
 def _set_defer(stadium: Stadium) -> None:

@@ -74,11 +74,15 @@ class Poller:
         self._handlers: dict[int, tuple[socket.socket, Handler]] = {}
         self._order: dict[int, tuple[int, int]] = {}
         self._seq = 0
-        self._refused: list[socket.socket] = []
+        self.refused: list[socket.socket] = []  # peers gone, not yet taken (take_refused)
         self._connected: set[int] = set()
         self._resume: tuple[int, int] | None = None  # where a drain cut short stopped
         self.defer = False
         self._queue: list[tuple[socket.socket, bytes, Addr]] = []
+
+    def queue(self, sock: socket.socket, data: bytes, addr: Addr) -> None:
+        """Queue a send for the next :meth:`flush` (what :meth:`send` does while ``defer``)."""
+        self._queue.append((sock, data, addr))
 
     def open_socket(self, host: str, port: int, handler: Handler, group: int = 0,
                     peer: Addr | None = None) -> socket.socket:
@@ -114,7 +118,7 @@ class Poller:
         self.flush()  # what was said to the client before it left still goes
         fd = sock.fileno()
         self._connected.discard(fd)
-        self._refused = [s for s in self._refused if s is not sock]
+        self.refused = [s for s in self.refused if s is not sock]
         if fd in self._handlers:
             del self._handlers[fd]
             self._order.pop(fd, None)
@@ -176,9 +180,9 @@ class Poller:
     def _refuse(self, sock: socket.socket) -> None:
         """The peer of a connected socket has gone: stop reading it, report it once."""
         fd = sock.fileno()
-        if fd < 0 or fd not in self._handlers or any(s is sock for s in self._refused):
+        if fd < 0 or fd not in self._handlers or any(s is sock for s in self.refused):
             return
-        self._refused.append(sock)
+        self.refused.append(sock)
         try:
             self._ep.unregister(fd)
         except OSError:
@@ -186,9 +190,9 @@ class Poller:
 
     def take_refused(self) -> list[socket.socket]:
         """The sockets whose peer has gone since the last call, in the order they failed."""
-        if not self._refused:
+        if not self.refused:
             return []
-        out, self._refused = self._refused, []
+        out, self.refused = self.refused, []
         return out
 
     def drain(self, ready: list[tuple[int, int]] | None = None) -> int:
