@@ -13,11 +13,15 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+from numba import njit
+
 from protocol.numfmt import fmt
-from server.physics.vecmath import INT_INDEFINITE, int_cast, rint_int
+from server.physics.vecmath import int_cast, rint_int
 from server.physics.world import (
     CARD_RED,
     CARD_YELLOW,
+    NUM_SLOTS,
     SLOT_SIDE,
     SLOT_UNUM,
     World,
@@ -56,27 +60,6 @@ def _angle(deg: float, version: float) -> str:
     return str(int_cast(deg))
 
 
-_INDEFINITE = str(INT_INDEFINITE)
-
-
-def _rint_texts(values: list[float]) -> list[str]:
-    """``_angle(v, version >= 7)`` of each value in one call: ``round`` is rint (half to
-    even) and exact for a float, so a finite angle in int's range is ``str(round(v))``;
-    anything else is x86's INT_MIN, as :func:`rint_int` says. Why: six function calls per
-    player in the trainer's see_global, every cycle."""
-    out = []
-    for v in values:
-        if v - v == 0.0:  # finite: nan - nan and inf - inf are nan
-            n = round(v)
-            out.append(str(n) if -0x80000000 <= n < 0x80000000 else _INDEFINITE)
-        else:
-            out.append(_INDEFINITE)
-    return out
-
-
-_G4 = "%g %g %g %g"
-
-
 def _point_dir(ax: float, ay: float, px: float, py: float) -> str:
     dx = ax - px
     dy = ay - py
@@ -87,36 +70,38 @@ def _point_dir(ax: float, ay: float, px: float, py: float) -> str:
 
 
 def _objects(world: World, version: float, look: bool, point_to_duration: int) -> list[str]:
-    """The objects' texts. Every array is read once as a list: the coach's eye sends this
-    every cycle, and element-wise numpy indexing (a dozen reads per player) was most of it."""
+    """The objects' texts, from one table of the ball and the enabled players (see
+    :func:`_table`): the coach's eye sends this every cycle, and reading the arrays field by
+    field, or a dozen of them as lists, was most of it."""
     short = version >= 7
-    b = world.ball_pos.tolist()
-    v = world.ball_vel.tolist()
+    table = _TABLE
+    k = _table(world.active, world.ball_pos, world.ball_vel, world.pos, world.vel, world.body,
+               world.neck, world.arm_timer, world.tackle_cycles, world.kick_cycles,
+               world.foul_cycles, world.card, table)
+    rows = table[:k + 1].tolist()
+    bx, by, bvx, bvy = rows[0][1:5]
     parts = [
         f" ({'(g r)' if short else '(goal r)'} 52.5 0)",
         f" ({'(g l)' if short else '(goal l)'} -52.5 0)",
-        f" ({'(b)' if short else '(ball)'} {fmt(b[0])} {fmt(b[1])} {fmt(v[0])} {fmt(v[1])})",
+        f" ({'(b)' if short else '(ball)'} {fmt(bx)} {fmt(by)} {fmt(bvx)} {fmt(bvy)})",
     ]
-    slots = world.active.nonzero()[0].tolist()
-    if not slots:
+    if not k:
         return parts
-    rows = _rows(world, slots)
     # Which sender formats this: see_global uses the client's version; look uses one
     # version lower in rcssserver's class hierarchy (V13 looks like V8, V8 like V1).
     style = 1 if version < 8 else (8 if version < 13 else 13)
     if look:
         style = 1 if style < 13 else 8
     names = _player_names(world, version)
-    if short:  # from v7 the angles are rounded: all of them in one pass (see _rint_texts)
-        body_t = _rint_texts([r[4] for r in rows])
-        neck_t = _rint_texts([r[5] for r in rows])
-    for i, slot in enumerate(slots):
-        x, y, vx, vy, body, neck, arm_timer, tackle, kick, foul, card = rows[i]
+    for i in range(1, k + 1):
+        s, x, y, vx, vy, body, neck, arm_timer, tackle, kick, foul, card, rb, rn = rows[i]
+        slot = int(s)
         if short:
             # no NaN (x == x): C's %g and Python's agree, and one % is a quarter of four fmt
-            nums = (_G4 % (x, y, vx, vy) if x == x and y == y and vx == vx and vy == vy
-                    else f"{fmt(x)} {fmt(y)} {fmt(vx)} {fmt(vy)}")
-            text = f" ({names[slot]} {nums} {body_t[i]} {neck_t[i]}"
+            if x == x and y == y and vx == vx and vy == vy:
+                text = _PLAYER % (names[slot], x, y, vx, vy, rb, rn)
+            else:
+                text = f" ({names[slot]} {fmt(x)} {fmt(y)} {fmt(vx)} {fmt(vy)} {int(rb)} {int(rn)}"
         else:  # SerializerCoachStdv1: the angles before the velocity
             text = (
                 f" ({names[slot]} {fmt(x)} {fmt(y)} "
@@ -145,21 +130,60 @@ def _objects(world: World, version: float, look: bool, point_to_duration: int) -
     return parts
 
 
-def _rows(world: World, slots: list[int]) -> list[tuple]:
-    """(x, y, vx, vy, body, neck, arm_timer, tackle, kick, foul, card) of each slot, as Python
-    numbers. Why two ways: ``tolist`` converts all 22 slots of a dozen arrays (9 us), which
-    for the few players of a training run costs three times reading theirs one by one."""
-    w = world
-    pos, vel, body, neck = w.pos, w.vel, w.body, w.neck
-    arm, tackle, kick, foul, card = w.arm_timer, w.tackle_cycles, w.kick_cycles, w.foul_cycles, w.card
-    if len(slots) <= 6:
-        return [(pos.item(s, 0), pos.item(s, 1), vel.item(s, 0), vel.item(s, 1), body.item(s),
-                 neck.item(s), arm.item(s), tackle.item(s), kick.item(s), foul.item(s),
-                 card.item(s)) for s in slots]
-    p, v, b, n = pos.tolist(), vel.tolist(), body.tolist(), neck.tolist()
-    a, t, k, f, c = arm.tolist(), tackle.tolist(), kick.tolist(), foul.tolist(), card.tolist()
-    return [(p[s][0], p[s][1], v[s][0], v[s][1], b[s], n[s], a[s], t[s], k[s], f[s], c[s])
-            for s in slots]
+_PLAYER = " (%s %g %g %g %g %d %d"
+_TABLE = np.zeros((NUM_SLOTS + 1, 14))
+
+
+@njit(cache=True)
+def _table(active, ball_pos, ball_vel, pos, vel, body, neck, arm_timer, tackle, kick, foul, card,
+           out):  # pragma: no cover
+    """Row 0: the ball (x, y, vx, vy at columns 1-4); then per enabled player, in slot order:
+    slot, x, y, vx, vy, body, neck, arm_timer, tackle_cycles, kick_cycles, foul_cycles, card,
+    and body and neck as ``rint_int`` gives them (round half to even, INT_MIN for a
+    non-finite or out-of-range angle). Returns the number of players. Why: one call and one
+    ``tolist`` instead of a dozen array reads per cycle (each a Python call)."""
+    out[0, 1] = ball_pos[0]
+    out[0, 2] = ball_pos[1]
+    out[0, 3] = ball_vel[0]
+    out[0, 4] = ball_vel[1]
+    k = 0
+    for s in range(active.shape[0]):
+        if not active[s]:
+            continue
+        k += 1
+        r = out[k]
+        r[0] = s
+        r[1] = pos[s, 0]
+        r[2] = pos[s, 1]
+        r[3] = vel[s, 0]
+        r[4] = vel[s, 1]
+        r[5] = body[s]
+        r[6] = neck[s]
+        r[7] = arm_timer[s]
+        r[8] = tackle[s]
+        r[9] = kick[s]
+        r[10] = foul[s]
+        r[11] = card[s]
+        r[12] = _rint(body[s])
+        r[13] = _rint(neck[s])
+    return k
+
+
+@njit(cache=True, inline="always")
+def _rint(v):  # pragma: no cover
+    if v - v != 0.0:  # nan or inf
+        return -2147483648.0
+    r = np.rint(v)
+    if -2147483648.0 <= r < 2147483648.0:
+        return r
+    return -2147483648.0
+
+
+def warm_up() -> None:
+    """Compile (or load from numba's cache) the table kernel before the server listens."""
+    from server.physics.world import World
+
+    see_global_message(World(), 19.0, 20)
 
 
 def see_global_message(world: World, version: float, point_to_duration: int) -> str:
