@@ -148,22 +148,50 @@ def _sense_body_fields(time: int, subs: list[tuple[str, list]]) -> SenseBody:
     sb = SenseBody(time)
     for head, args in subs:
         sb.raw[head] = args
-        try:
-            if head == "view_mode" and len(args) >= 2:
-                sb.view_quality, sb.view_width = str(args[0]), str(args[1])
-            elif head == "stamina" and len(args) >= 2:
-                sb.stamina, sb.effort = float(args[0]), float(args[1])
-            elif head == "speed" and len(args) >= 2:
-                sb.speed, sb.speed_dir = float(args[0]), float(args[1])
-            elif head == "head_angle" and args:
-                sb.head_angle = float(args[0])
-            elif head == "collision":
-                sb.collision = [str(a[0]) if isinstance(a, list) and a else str(a) for a in args]
-            elif len(args) == 1 and isinstance(args[0], int):
-                sb.counts[head] = args[0]
-        except (TypeError, ValueError):
-            continue
+        action, value = _field_action(head, args)
+        if action is not None:
+            _apply(sb, head, action, value)
     return sb
+
+
+_COUNT, _STAMINA, _SPEED, _HEAD, _VIEW, _COLLISION = range(6)
+
+
+def _field_action(head: str, args: list) -> tuple[int | None, object]:
+    """What one sub-expression sets in a SenseBody: (action, value), or (None, None) when it
+    sets nothing (an unknown field, or arguments that are not numbers where numbers go)."""
+    try:
+        if head == "view_mode" and len(args) >= 2:
+            return _VIEW, (str(args[0]), str(args[1]))
+        if head == "stamina" and len(args) >= 2:
+            return _STAMINA, (float(args[0]), float(args[1]))
+        if head == "speed" and len(args) >= 2:
+            return _SPEED, (float(args[0]), float(args[1]))
+        if head == "head_angle" and args:
+            return _HEAD, float(args[0])
+        if head == "collision":
+            return _COLLISION, tuple(str(a[0]) if isinstance(a, list) and a else str(a)
+                                     for a in args)
+        if len(args) == 1 and isinstance(args[0], int):
+            return _COUNT, args[0]
+    except (TypeError, ValueError):
+        pass
+    return None, None
+
+
+def _apply(sb: SenseBody, head: str, action: int, value: object) -> None:
+    if action == _COUNT:
+        sb.counts[head] = value  # type: ignore[assignment]
+    elif action == _STAMINA:
+        sb.stamina, sb.effort = value  # type: ignore[misc]
+    elif action == _SPEED:
+        sb.speed, sb.speed_dir = value  # type: ignore[misc]
+    elif action == _HEAD:
+        sb.head_angle = value  # type: ignore[assignment]
+    elif action == _VIEW:
+        sb.view_quality, sb.view_width = value  # type: ignore[misc]
+    else:
+        sb.collision = list(value)  # type: ignore[call-overload]
 
 
 def _hear(expr: list) -> Hear:
@@ -361,25 +389,35 @@ def _fast_see_global(text: str) -> tuple[str, object] | None:
 
 
 def _fast_sense_body(text: str) -> tuple[str, object] | None:
+    """Each group is looked up by its text with what it sets already worked out
+    (:func:`_field_action`), so a cycle's sense_body is one pass that copies the arguments
+    for ``raw`` and sets the fields; the same record as the generic path."""
     m = _SENSE_BODY_RE.fullmatch(text)
     if m is None:
         return None
     cache = _SUBS
-    subs: list[tuple[str, list]] = []
+    sb = SenseBody(int(atom(m.group(1))))
+    raw, counts = sb.raw, sb.counts
     for g in _GROUP_RE.findall(m.group(2)):
         entry = cache.get(g, cache)
         if entry is cache:
             sub = parse(g)
-            entry = ((sub[0], tuple(sub[1:]), any(isinstance(a, list) for a in sub[1:]))
-                     if sub and isinstance(sub[0], str) else None)
+            entry = None
+            if sub and isinstance(sub[0], str):
+                args = sub[1:]
+                entry = (sub[0], tuple(args), any(isinstance(a, list) for a in args),
+                         *_field_action(sub[0], args))
             _remember(cache, g, entry)
         if entry is None:
             continue
-        head, args, nested = entry  # type: ignore[misc]
+        head, args, nested, action, value = entry  # type: ignore[misc]
         # fresh lists (SenseBody.raw keeps them): the inner ones hold atoms only (depth 2)
-        subs.append((head, [a[:] if isinstance(a, list) else a for a in args] if nested
-                     else list(args)))
-    return "sense_body", _sense_body_fields(int(atom(m.group(1))), subs)
+        raw[head] = [a[:] if isinstance(a, list) else a for a in args] if nested else list(args)
+        if action == _COUNT:
+            counts[head] = value
+        elif action is not None:
+            _apply(sb, head, action, value)
+    return "sense_body", sb
 
 
 _FAST = {"(see ": _fast_see, "(see_": _fast_see_global, "(sens": _fast_sense_body}

@@ -351,22 +351,31 @@ class WorldModel:
         (position advanced by the own velocity, body by the turns sent since); None with fewer
         than two flags."""
         pts = []
+        # the five weighted sums in one pass, each added in the order sum() would add it
+        sw = swrx = swry = swgx = swgy = 0.0
+        flags, cos, sin, radians = FLAGS, math.cos, math.sin, math.radians
         for o in objs:
-            if o.dist is None:
+            d = o.dist
+            if d is None:
                 continue
-            g = FLAGS.get(o.name)
+            g = flags.get(o.name)
             if g is None:
                 continue
-            a = math.radians(o.direction)
-            w = 1.0 / (0.5 + o.dist)
-            pts.append((o.dist * math.cos(a), o.dist * math.sin(a), g[0], g[1], w))
+            a = radians(o.direction)
+            w = 1.0 / (0.5 + d)
+            rx, ry, gx, gy = d * cos(a), d * sin(a), g[0], g[1]
+            pts.append((rx, ry, gx, gy, w))
+            sw += w
+            swrx += rx * w
+            swry += ry * w
+            swgx += gx * w
+            swgy += gy * w
         if len(pts) < 2:
             return None
-        sw = sum(p[4] for p in pts)
-        rcx = sum(p[0] * p[4] for p in pts) / sw
-        rcy = sum(p[1] * p[4] for p in pts) / sw
-        gcx = sum(p[2] * p[4] for p in pts) / sw
-        gcy = sum(p[3] * p[4] for p in pts) / sw
+        rcx = swrx / sw
+        rcy = swry / sw
+        gcx = swgx / sw
+        gcy = swgy / sw
         sdot = scross = 0.0
         for rx, ry, gx, gy, w in pts:
             rx -= rcx
