@@ -75,11 +75,13 @@ def build_stadium(argv: list[str], host: str = "127.0.0.1", use_conf: bool = Tru
 def warm_up() -> None:
     """Compile, or load from numba's cache, the sensor kernels before any socket opens: a first
     ``see`` must not stall the game (the physics kernels load in ``init_weather``)."""
+    from server.logs import show_table
     from server.sensors import body_sensor, coach_vision, vision
 
     vision.warm_up()
     body_sensor.warm_up()
     coach_vision.warm_up()
+    show_table.warm_up()
 
 
 async def _serve(stadium) -> None:

@@ -32,6 +32,29 @@ from server.logs.monitor_json import (
     show_document,
     team_graphic_document,
 )
+from server.logs.show_table import (
+    ACTIVE,
+    ARM,
+    ARM_ON,
+    BODY,
+    CAPACITY,
+    COUNTS,
+    EFFORT,
+    FA,
+    FD,
+    HIGH,
+    NECK,
+    POS,
+    PTYPE,
+    RECOVERY,
+    STAMINA,
+    STATE,
+    SYNCH,
+    TARGET,
+    VEL,
+    WIDTH,
+    show_table,
+)
 from server.net.compression import scanf_level
 from server.net.init_parser import c_int
 from server.physics.world import LEFT, NUM_SLOTS, SLOT_SIDE, SLOT_UNUM, slot_of
@@ -104,63 +127,62 @@ def _qa(a: Any, prec: float = 0.0001) -> list[float]:
 _RECORDS: dict[tuple[int, float, int, bytes], str] = {}
 
 
-# the columns of show_body's table, one row per slot (every value is exact in a double)
-_POS, _VEL, _BODY, _NECK, _ARM, _FD, _FA = 0, 2, 4, 5, 6, 8, 9
-_PTYPE, _STATE, _ARM_ON, _WIDTH, _SYNCH, _HIGH = 10, 11, 12, 13, 14, 15
-_STAMINA, _EFFORT, _RECOVERY, _CAPACITY, _TARGET, _ACTIVE, _COUNTS = 16, 17, 18, 19, 20, 21, 22
-_FINE = [_POS, _POS + 1, _VEL, _VEL + 1, _ARM, _ARM + 1, _FD, _FA]  # quantised to 0.0001
+# the columns of show_body's table (server.logs.show_table), one row per slot
+_POS, _VEL, _BODY, _NECK, _ARM, _FD, _FA = POS, VEL, BODY, NECK, ARM, FD, FA
+_PTYPE, _STATE, _ARM_ON, _WIDTH, _SYNCH, _HIGH = PTYPE, STATE, ARM_ON, WIDTH, SYNCH, HIGH
+_STAMINA, _EFFORT, _RECOVERY, _CAPACITY, _TARGET, _ACTIVE, _COUNTS = (
+    STAMINA, EFFORT, RECOVERY, CAPACITY, TARGET, ACTIVE, COUNTS)
 
 
 def show_body(st: Stadium, version: int) -> str:
     """The ball and the 22 player records of a show (serializer v3, v4 or v5).
 
-    Every field of every slot is read in one ``column_stack``: an idle slot's record is found
-    by the bytes of its row, and the records to print come from the same table."""
+    Every field of every slot is read in one compiled pass (``server.logs.show_table``). An
+    idle slot's record is found by the bytes of its row; while no idle row changed (the
+    usual cycle), the idle records of the cycle before are taken whole."""
     w = st.world
     sp = st.sp
     bx, by, bvx, bvy = _qa([w.ball_pos[0], w.ball_pos[1], w.ball_vel[0], w.ball_vel[1]])
     parts = [f" ((b) {bx:g} {by:g} {bvx:g} {bvy:g})"]
-    count_cols = [w.kick_count, w.dash_count, w.turn_count, w.catch_count, w.move_count,
-                  w.turn_neck_count, w.change_view_count, w.say_count, w.tackle_count,
-                  w.arm_count, w.focus_count]
-    if version >= 5:
-        count_cols.append(w.change_focus_count)
-    arm_on = w.arm_timer < int(sp.point_to_duration)
+    table = show_table(w, version, int(sp.point_to_duration))
     base = float(sp.visible_angle)
-    table = np.column_stack([
-        w.pos, w.vel, w.body, w.neck, w.arm_dest, w.focus_dist, w.focus_dir, w.ptype,
-        w.shown_state, arm_on, w.view_width, w.synch_see, w.view_quality, w.stamina,
-        w.effort, w.recovery, w.capacity, w.focus_target, w.active, *count_cols,
-    ]).astype(np.float64)
-    records: list[str | None] = [None] * NUM_SLOTS
-    keys: dict[int, tuple[int, float, int, bytes]] = {}
-    idle = np.flatnonzero(~w.active)
-    if idle.size:
-        raw = table[idle].tobytes()
+    active = w.active.tolist()
+    idle = [s for s in range(NUM_SLOTS) if not active[s]]
+    raw = table[idle].tobytes() if idle else b""
+    key = (version, base, tuple(idle), raw)
+    records: list[str | None]
+    if _IDLE[0] == key:
+        records = list(_IDLE[1])
+    else:
+        records = [None] * NUM_SLOTS
         row = table.shape[1] * 8
-        for k, s in enumerate(idle.tolist()):
-            key = keys[s] = (version, base, s, raw[k * row:(k + 1) * row])
-            records[s] = _RECORDS.get(key)
-    missing = [s for s in range(NUM_SLOTS) if records[s] is None]
-    if missing:
-        fresh = _records(table, version, base, missing)
-        if len(_RECORDS) > 20_000:
-            _RECORDS.clear()
-        for s, rec in zip(missing, fresh, strict=True):
+        keys: dict[int, tuple[int, float, int, bytes]] = {}
+        for k, s in enumerate(idle):
+            keys[s] = (version, base, s, raw[k * row:(k + 1) * row])
+            records[s] = _RECORDS.get(keys[s])
+        missing = [s for s in idle if records[s] is None]
+        if missing:
+            if len(_RECORDS) > 20_000:
+                _RECORDS.clear()
+            for s, rec in zip(missing, _records(table, version, base, missing), strict=True):
+                records[s] = _RECORDS[keys[s]] = rec
+        _IDLE[:] = [key, tuple(records)]
+    playing = [s for s in range(NUM_SLOTS) if active[s]]
+    if playing:
+        for s, rec in zip(playing, _records(table, version, base, playing), strict=True):
             records[s] = rec
-            if s in keys:
-                _RECORDS[keys[s]] = rec
     parts.extend(records)  # type: ignore[arg-type]
     return "".join(parts)
 
 
+# the idle records of the last show: (its key, the 22 records with None at playing slots)
+_IDLE: list = [None, ()]
+
+
 def _records(table: np.ndarray, version: int, base: float, slots: list[int]) -> list[str]:
     """The show records of ``slots``, printed (SerializerMonitorStdv3/v4/v5) from their rows
-    of show_body's table: positions, velocities, arm and focus quantised to 0.0001, the
-    angles to 0.001 (only these rows: an RL game prints one or two records a cycle)."""
+    of show_body's table (quantised there)."""
     rows = table[np.asarray(slots, dtype=np.int64)]
-    rows[:, _FINE] = np.rint(rows[:, _FINE] / 0.0001) * 0.0001
-    rows[:, _BODY:_NECK + 1] = np.rint(rows[:, _BODY:_NECK + 1] / 0.001) * 0.001
     out = []
     # the integer columns, read as ints (ptype, state, width, target, then the counts)
     ints = rows[:, [_PTYPE, _STATE, _WIDTH, _TARGET, *range(_COUNTS, rows.shape[1])]]
