@@ -150,3 +150,35 @@ def test_a_relative_out_directory_works(tmp_path: Path, monkeypatch) -> None:
     monkeypatch.chdir(tmp_path)
     assert _train(Path("runs") / "rel", "role", 3) == 0
     assert len(_rows(tmp_path / "runs" / "rel" / "trainer_episodes.csv")) == 3
+
+
+def test_a_port_taken_while_the_server_starts_gives_three_fresh_ones(tmp_path: Path,
+                                                                     monkeypatch) -> None:
+    """Another process binds the player port chosen for the server before the server does
+    (what an ephemeral port of anything on the machine can do): the server exits with
+    'Address already in use', and the run starts it again on fresh ports and finishes."""
+    import socket
+
+    from coach.experiments import passing
+
+    if RCSS:
+        pytest.skip("the retry reads rolesoccer-server's own message")
+    held = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    held.bind(("127.0.0.1", 0))
+    real = passing.free_udp_ports
+    calls: list[list[int]] = []
+
+    def first_taken(n: int) -> list[int]:
+        ports = real(n)
+        if not calls:
+            ports[0] = held.getsockname()[1]
+        calls.append(ports)
+        return ports
+
+    monkeypatch.setattr(passing, "free_udp_ports", first_taken)
+    try:
+        assert _train(tmp_path / "run", "role", 2) == 0
+    finally:
+        held.close()
+    assert len(calls) == 2 and calls[1][0] != calls[0][0]
+    assert len(_rows(tmp_path / "run" / "trainer_episodes.csv")) == 2

@@ -78,6 +78,10 @@ def udp_port_taken(port: int, host: str = "127.0.0.1") -> bool:
     return False
 
 
+class _PortsTaken(RuntimeError):
+    """The server could not bind a port chosen for it (another process took it)."""
+
+
 def free_udp_ports(n: int) -> list[int]:
     """``n`` distinct UDP ports the OS says are free now (bound to port 0, then released)."""
     socks, ports = [], []
@@ -296,8 +300,14 @@ class Run:
             if self.stop_signals is not None:
                 self.stop_signals.check()
             if server.poll() is not None:
-                raise RuntimeError(f"the server exited with status {server.returncode} at start "
-                                   f"(see {self.logs / 'server.log'})")
+                log = self.logs / "server.log"
+                try:
+                    taken = "already in use" in log.read_text(errors="replace")[-4000:]
+                except OSError:
+                    taken = False
+                cls = _PortsTaken if taken else RuntimeError
+                raise cls(f"the server exited with status {server.returncode} at start "
+                          f"(see {log})")
             if time.monotonic() > deadline:
                 raise RuntimeError(f"the server did not bind its ports within {timeout:.0f} s")
             time.sleep(0.02)
@@ -316,13 +326,24 @@ class Run:
             libdir = str(Path(exe).resolve().parent)
             env["LD_LIBRARY_PATH"] = libdir + (":" + env["LD_LIBRARY_PATH"]
                                                if env.get("LD_LIBRARY_PATH") else "")
-        self._spawn("server", [*cmd, f"server::port={self.port}",
-                               f"server::coach_port={self.coach_port}",
-                               f"server::olcoach_port={self.olcoach_port}",
-                               *SERVER_ARGS, *seed_args, *shlex.split(a.server_args),
-                               *(["server::synch_mode=false"] if a.real_time else [])],
-                    env=env)
-        self._wait_server_bound()
+        # The ports were free when chosen, but another process may bind one of them in the
+        # second the server takes to start (an ephemeral port of anything on the machine):
+        # then the server says so and exits, and it is started again on three fresh ports.
+        for attempt in range(3):
+            self._spawn("server", [*cmd, f"server::port={self.port}",
+                                   f"server::coach_port={self.coach_port}",
+                                   f"server::olcoach_port={self.olcoach_port}",
+                                   *SERVER_ARGS, *seed_args, *shlex.split(a.server_args),
+                                   *(["server::synch_mode=false"] if a.real_time else [])],
+                        env=env)
+            try:
+                self._wait_server_bound()
+                break
+            except _PortsTaken:
+                if attempt == 2:
+                    raise
+                self.procs = [(n, p) for n, p in self.procs if n != "server"]
+                self.port, self.coach_port, self.olcoach_port = free_udp_ports(3)
         for unum in (1, 2):
             extra = ["--design", a.design, "--seed", str(a.seed * 1000 + unum),
                      "--out", str(self.out), "--version", str(a.version),
