@@ -97,6 +97,8 @@ def _int_version(v: float) -> int:
 
 def _decode(data: bytes) -> tuple[str, bool]:
     """Datagram bytes -> (C string text, NUL-terminated?). Text ends at the first NUL."""
+    if data and data.find(b"\0") == len(data) - 1:  # the usual: one NUL, at the end
+        return data[:-1].decode("latin-1"), True
     terminated = data.endswith(b"\0")
     text = data.split(b"\0", 1)[0].decode("latin-1")
     return text, terminated
@@ -121,7 +123,7 @@ class Stadium:
         self.commands = Commands.blank()
         self._spare_commands: Commands | None = None
         self._by_slot: list[PlayerClient] | None = None  # players_by_slot(), until one comes or goes
-        self._game_cycles: tuple[Any, int] | None = None  # (sp, nr_normal_halfs x half)
+        self._game_cycles = int(sp.nr_normal_halfs) * half_time_cycles(sp)  # sp stays
         self.poller = Poller(on_error=self._handler_error)
         self._commands_applied = False
         self.alive = True
@@ -179,14 +181,7 @@ class Stadium:
     # ------------------------------------------------------------------ sending
     def send(self, client: Client, text: str) -> None:
         if client.connected:
-            data = text.encode("latin-1", errors="replace") + b"\0"  # datagram(text), inline
-            if client.compression >= 0:
-                data = client.wire(data)
-            poller = self.poller
-            if poller.defer:  # Poller.send, inline: a dozen sends a cycle
-                poller.queue(client.sock, data, client.addr)
-            else:
-                poller.send(client.sock, data, client.addr)
+            self.poller.send(client.sock, client.wire(datagram(text)), client.addr)
 
     def send_raw(self, sock: Any, text: str, addr: Addr) -> None:
         self.poller.send(sock, datagram(text), addr)
@@ -503,14 +498,10 @@ class Stadium:
         return handle
 
     def _client_message(self, client: Client, data: bytes) -> None:
-        if client.compression >= 0:
-            data = client.unwire(data)
+        data = client.unwire(data)
         if not data:
             return
-        if data[-1] == 0 and data.find(b"\0") == len(data) - 1:  # the usual: one NUL, at the end
-            text, terminated = data[:-1].decode("latin-1"), True
-        else:
-            text, terminated = _decode(data)
+        text, terminated = _decode(data)
         if not terminated and isinstance(client, MonitorClient):
             if client.version < 0 or client.version >= 2.0:  # Monitor::parseMsg: on its board
                 self.monitor_hub.send_msg(client, 1, "(warning message_not_null_terminated)")
@@ -823,13 +814,9 @@ class Stadium:
                      commands_applied=applied)
         self._spare_commands = cmds  # blanked and reused at the next step (Commands.reset)
         w = self.world
-        if w.stoppage_time == 0 and w.time > 0:
-            game = self._game_cycles
-            if game is None or game[0] is not self.sp:
-                sp = self.sp
-                game = self._game_cycles = (sp, int(sp.nr_normal_halfs) * half_time_cycles(sp))
-            if game[1] > 0 and w.time % game[1] == 0:
-                self.online_coaches.award_freeform()
+        game = self._game_cycles
+        if w.stoppage_time == 0 and w.time > 0 and game > 0 and w.time % game == 0:
+            self.online_coaches.award_freeform()
         # Stadium::sendDisp, then checkAutoMode
         self.monitor_hub.send_shows()
         self.logger.write_cycle()

@@ -49,15 +49,11 @@ def _run(stadium: Stadium, phase: Any) -> None:
     try:
         phase()
     except Exception as exc:  # noqa: BLE001 - one broken phase never stops the server
-        _phase_failed(stadium, phase, exc)
-
-
-def _phase_failed(stadium: Stadium, phase: Any, exc: Exception) -> None:
-    key = f"{type(exc).__name__}: {exc}"
-    if key not in stadium._errors_seen:
-        stadium._errors_seen.add(key)
-        stadium.log(f"error in cycle phase {phase.__name__} at {stadium.world.time}: "
-                    f"{key} (the game goes on)")
+        key = f"{type(exc).__name__}: {exc}"
+        if key not in stadium._errors_seen:
+            stadium._errors_seen.add(key)
+            stadium.log(f"error in cycle phase {phase.__name__} at {stadium.world.time}: "
+                        f"{key} (the game goes on)")
 
 
 class _Schedule:
@@ -323,11 +319,10 @@ async def _run_plan(stadium: Stadium, plan: tuple[Plan, Plan], state: dict[str, 
 
     Each tick's phases are looked up once, as bound methods, with whether one of them is the
     step; a tick where nothing fires and nobody thinks is passed over. Why: the timer's own
-    calls (a lookup, ``_run`` and ``_set_defer`` per phase and tick) were a tenth of the
+    calls (a name lookup per phase, the defer check on every tick) were a good part of the
     Python calls of a training cycle.
     """
     steps = 0
-    poller = stadium.poller
     first, repeat = ([(tuple(getattr(stadium, n) for n in fired), "new_simulator_step" in fired,
                        think) for fired, think in period] for period in plan)
     period = first
@@ -337,13 +332,9 @@ async def _run_plan(stadium: Stadium, plan: tuple[Plan, Plan], state: dict[str, 
                 return
             if not phases and not think:
                 continue
-            if (len(stadium.players) <= DEFER_MAX_PLAYERS) != poller.defer:
-                _set_defer(stadium)
+            _set_defer(stadium)
             for phase in phases:
-                try:
-                    phase()
-                except Exception as exc:  # noqa: BLE001 - as in _run
-                    _phase_failed(stadium, phase, exc)
+                _run(stadium, phase)
             if stepping:
                 steps += 1
                 if max_cycles is not None and steps >= max_cycles:

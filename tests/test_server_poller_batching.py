@@ -31,9 +31,18 @@ def _wait_readable(poller: Poller, n: int) -> list[tuple[int, int]]:
     return ready
 
 
-def test_a_read_after_a_block_stops_at_the_done_and_the_rest_comes_next() -> None:
+@pytest.fixture
+def one_client():
+    """A poller and a peer socket of its own, as a client has: (poller, peer)."""
     poller = Poller()
     peer = _peer()
+    yield poller, peer
+    poller.close()
+    peer.close()
+
+
+def test_a_read_after_a_block_stops_at_the_done_and_the_rest_comes_next(one_client) -> None:
+    poller, peer = one_client
     seen: list[bytes] = []
 
     def handler(data: bytes, addr: tuple[str, int]) -> bool:
@@ -41,36 +50,23 @@ def test_a_read_after_a_block_stops_at_the_done_and_the_rest_comes_next() -> Non
         return data == b"(done)\0"
 
     sock = poller.open_socket("127.0.0.1", 0, handler, peer=peer.getsockname())
-    try:
-        for text in (b"(turn 10)\0", b"(done)\0", b"(say hello)\0"):
-            peer.sendto(text, sock.getsockname())
-        time.sleep(0.05)
-        ready = _wait_readable(poller, 1)
-        assert poller.drain(ready) == 2
-        assert seen == [b"(turn 10)\0", b"(done)\0"]
-        assert poller.drain() == 1  # a full read takes what came after the (done)
-        assert seen[-1] == b"(say hello)\0"
-        assert poller.drain() == 0
-    finally:
-        poller.close()
-        peer.close()
+    for text in (b"(turn 10)\0", b"(done)\0", b"(say hello)\0"):
+        peer.sendto(text, sock.getsockname())
+    ready = _wait_readable(poller, 1)
+    assert poller.drain(ready) == 2
+    assert seen == [b"(turn 10)\0", b"(done)\0"]
+    assert poller.drain() == 1  # a full read takes what came after the (done)
+    assert seen[-1] == b"(say hello)\0"
+    assert poller.drain() == 0
 
 
-def test_a_full_read_does_not_stop_at_a_done() -> None:
-    poller = Poller()
-    peer = _peer()
-    seen: list[bytes] = []
-    sock = poller.open_socket("127.0.0.1", 0, lambda d, a: bool(seen.append(d)) or True,
-                              peer=peer.getsockname())
-    try:
-        for i in range(3):
-            peer.sendto(b"(done)%d\0" % i, sock.getsockname())
-        time.sleep(0.05)
-        _wait_readable(poller, 1)
-        assert poller.drain() == 3
-    finally:
-        poller.close()
-        peer.close()
+def test_a_full_read_does_not_stop_at_a_done(one_client) -> None:
+    poller, peer = one_client
+    sock = poller.open_socket("127.0.0.1", 0, lambda d, a: True, peer=peer.getsockname())
+    for i in range(3):
+        peer.sendto(b"(done)%d\0" % i, sock.getsockname())
+    _wait_readable(poller, 1)
+    assert poller.drain() == 3
 
 
 def test_deferred_sends_leave_grouped_by_socket_in_their_own_order() -> None:

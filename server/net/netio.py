@@ -37,7 +37,7 @@ from __future__ import annotations
 import errno
 import select
 import socket
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import trio
@@ -79,10 +79,6 @@ class Poller:
         self._resume: tuple[int, int] | None = None  # where a drain cut short stopped
         self.defer = False
         self._queue: list[tuple[socket.socket, bytes, Addr]] = []
-
-    def queue(self, sock: socket.socket, data: bytes, addr: Addr) -> None:
-        """Queue a send for the next :meth:`flush` (what :meth:`send` does while ``defer``)."""
-        self._queue.append((sock, data, addr))
 
     def open_socket(self, host: str, port: int, handler: Handler, group: int = 0,
                     peer: Addr | None = None) -> socket.socket:
@@ -138,36 +134,31 @@ class Poller:
         """Send what ``defer`` queued, in order."""
         if self._queue:
             queue, self._queue = self._queue, []
-            if len(queue) > 2:
-                queue = _by_socket(queue)
-            connected = self._connected
-            sent = 0
-            for sock, data, addr in queue:  # _send_now, written out: a dozen sends a cycle
-                fd = sock.fileno()
-                if fd < 0:  # closed while its datagram was queued: it has gone
-                    self.stats.send_failed += 1
-                    continue
-                try:
-                    if fd in connected:
-                        sock.send(data)
-                    else:
-                        sock.sendto(data, addr)
-                    sent += 1
-                except OSError as exc:
-                    self._send_failed(sock, exc)
-            self.stats.sent += sent
+            self._transmit(_by_socket(queue) if len(queue) > 2 else queue)
 
     def _send_now(self, sock: socket.socket, data: bytes, addr: Addr) -> None:
-        try:
-            # A client's own socket is connected to its address: ``send`` spares the kernel
-            # a route lookup per datagram and Python the parsing of the address.
-            if sock.fileno() in self._connected:
-                sock.send(data)
-            else:
-                sock.sendto(data, addr)
-            self.stats.sent += 1
-        except OSError as exc:
-            self._send_failed(sock, exc)
+        self._transmit(((sock, data, addr),))
+
+    def _transmit(self, items: Sequence[tuple[socket.socket, bytes, Addr]]) -> None:
+        """Send each datagram now. A client's own socket is connected to its address:
+        ``send`` spares the kernel a route lookup per datagram and Python the parsing of the
+        address."""
+        connected = self._connected
+        sent = 0
+        for sock, data, addr in items:
+            fd = sock.fileno()
+            if fd < 0:  # closed while its datagram was queued: it has gone
+                self.stats.send_failed += 1
+                continue
+            try:
+                if fd in connected:
+                    sock.send(data)
+                else:
+                    sock.sendto(data, addr)
+                sent += 1
+            except OSError as exc:
+                self._send_failed(sock, exc)
+        self.stats.sent += sent
 
     def _send_failed(self, sock: socket.socket, exc: OSError) -> None:
         self.stats.send_failed += 1

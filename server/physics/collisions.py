@@ -27,7 +27,7 @@ from typing import Any
 import numpy as np
 from numba import njit
 
-from server.physics.params_view import PhysicsParams
+from server.physics.params_view import PhysicsParams, slowness_on_top, team_noise
 from server.physics.world import (
     BALL_COLLIDE,
     BALL_TO_PLAYER,
@@ -441,11 +441,9 @@ def inc_players(world: World, params: PhysicsParams, rng: np.random.Generator) -
 
 def _accelerate_consts(sp: Any) -> tuple:
     """_accelerate_players' scalar parameters, in its order."""
-    tan = bool(int(getattr(sp, "team_actuator_noise", 0)))
-    return (float(sp.player_accel_max), float(getattr(sp, "slowness_on_top_for_left_team", 1.0)),
-            float(getattr(sp, "slowness_on_top_for_right_team", 1.0)), float(sp.player_rand),
-            float(sp.prand_factor_l) if tan else 1.0, float(sp.prand_factor_r) if tan else 1.0,
-            tan)
+    tan, factor_l, factor_r = team_noise(sp)
+    return (float(sp.player_accel_max), *slowness_on_top(sp), float(sp.player_rand), factor_l,
+            factor_r, tan)
 
 
 def _move_consts(sp: Any) -> tuple:

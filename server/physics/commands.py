@@ -99,21 +99,8 @@ class Commands:
         self.arg2[slot] = a2
         self.foul[slot] = foul
         if kind in (DASH, TURN, MOVE, TACKLE):
-            legs = self.leg_kind
-            if kind == DASH:  # _leg for both legs, written out: a dash or turn every cycle
-                if legs[0, slot] == LEG_NONE:
-                    legs[0, slot] = LEG_DASH
-                    self.leg_power[0, slot] = a1
-                    self.leg_dir[0, slot] = a2
-                if legs[1, slot] == LEG_NONE:
-                    legs[1, slot] = LEG_DASH
-                    self.leg_power[1, slot] = a1
-                    self.leg_dir[1, slot] = a2
-            else:
-                if legs[0, slot] == LEG_NONE:
-                    legs[0, slot] = LEG_OTHER
-                if legs[1, slot] == LEG_NONE:
-                    legs[1, slot] = LEG_OTHER
+            for leg in (0, 1):
+                self._leg(slot, leg, LEG_DASH if kind == DASH else LEG_OTHER, a1, a2)
         return True
 
     def _leg(self, slot: int, leg: int, kind: int, power: float, direction: float) -> bool:

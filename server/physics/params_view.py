@@ -62,6 +62,19 @@ class PhysicsParams:
         return getattr(self.sp, name, default)
 
 
+def team_noise(sp: Any) -> tuple[bool, float, float]:
+    """(team_actuator_noise, the left and right teams' player_rand factors): the factors are
+    prand_factor_l/r with team_actuator_noise on, 1 without."""
+    tan = bool(int(getattr(sp, "team_actuator_noise", 0)))
+    return (tan, float(sp.prand_factor_l) if tan else 1.0, float(sp.prand_factor_r) if tan else 1.0)
+
+
+def slowness_on_top(sp: Any) -> tuple[float, float]:
+    """slowness_on_top_for_left_team / _right_team (1 where the parameter table has none)."""
+    return (float(getattr(sp, "slowness_on_top_for_left_team", 1.0)),
+            float(getattr(sp, "slowness_on_top_for_right_team", 1.0)))
+
+
 _last: list[Any] = [None, None, None]
 
 

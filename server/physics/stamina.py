@@ -25,7 +25,7 @@ import numpy as np
 from numba import njit
 
 from server.physics.commands import LEG_BIPED, LEG_DASH
-from server.physics.params_view import PhysicsParams
+from server.physics.params_view import PhysicsParams, slowness_on_top, team_noise
 from server.physics.vecmath import DEG2RAD, RAD2DEG, _fmax, _fmin, bound, normalize_angle
 from server.physics.world import World
 
@@ -58,14 +58,12 @@ def apply_dash(world: World, params: PhysicsParams, leg_kind: np.ndarray, leg_po
 
 def _dash_consts(sp: Any) -> tuple:
     """_dash_kernel's scalar parameters, in its order (player_rand at index 10)."""
-    tan = bool(int(getattr(sp, "team_actuator_noise", 0)))
+    tan, factor_l, factor_r = team_noise(sp)
     step = float(sp.dash_angle_step)
     return (float(sp.min_dash_power), float(sp.max_dash_power), float(sp.min_dash_angle),
             float(sp.max_dash_angle), step, step >= 1e-10, float(sp.back_dash_rate),
-            float(sp.side_dash_rate), float(getattr(sp, "slowness_on_top_for_left_team", 1.0)),
-            float(getattr(sp, "slowness_on_top_for_right_team", 1.0)), float(sp.player_rand),
-            float(sp.prand_factor_l) if tan else 1.0, float(sp.prand_factor_r) if tan else 1.0,
-            tan)
+            float(sp.side_dash_rate), *slowness_on_top(sp), float(sp.player_rand), factor_l,
+            factor_r, tan)
 
 
 _EMPTY = np.zeros(0)

@@ -51,7 +51,7 @@ from server.physics import commands as C
 from server.physics.collisions import collisions, inc_ball, inc_players
 from server.physics.kick import _notify, goalie_catch, kick, tackle
 from server.physics.modes import MOVE_MODES, STOPPED_MOVING_MODES
-from server.physics.params_view import PhysicsParams, ensure_params
+from server.physics.params_view import PhysicsParams, ensure_params, team_noise
 from server.physics.stamina import apply_dash, update_stamina
 from server.physics.vecmath import (
     DEG2RAD,
@@ -135,10 +135,9 @@ def apply_commands(world: World, commands: C.Commands, rng: np.random.Generator,
 
 def _turn_consts(sp: Any) -> tuple:
     """(minmoment, maxmoment, the left and right teams' turn noise) for _turn_kernel."""
-    tan = bool(int(getattr(sp, "team_actuator_noise", 0)))
-    return (float(sp.minmoment), float(sp.maxmoment),
-            float(sp.player_rand) * (float(sp.prand_factor_l) if tan else 1.0),
-            float(sp.player_rand) * (float(sp.prand_factor_r) if tan else 1.0))
+    _tan, factor_l, factor_r = team_noise(sp)
+    return (float(sp.minmoment), float(sp.maxmoment), float(sp.player_rand) * factor_l,
+            float(sp.player_rand) * factor_r)
 
 
 def _turn_neck_consts(sp: Any) -> tuple:

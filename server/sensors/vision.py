@@ -582,9 +582,6 @@ def see_for(world: object, slot_t: tuple[int, ...], ver_t: tuple[float, ...],
         _MAX_OBS, params.visible_distance, seed, FEATURE_VERSIONS, tids, vals, n_items, n_vals,
         time, cfg, pool, offsets, out_buf, out_len,
     )
-    if not any(gs_t):
-        lens = out_len.tolist()
-        return [out_buf[r, :lens[r]].tobytes().decode("latin-1") for r in range(n)]
     return _texts(time, n, gs_t, tables, cfg, tids, vals, n_items, n_vals, out_buf, out_len)
 
 
