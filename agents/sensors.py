@@ -286,10 +286,8 @@ def parse_datagram(text: str) -> list[tuple[str, object]]:
 _GROUP = r'\((?:[^()"]++|"[^"]*+"|\((?:[^()"]++|"[^"]*+")*+\))*+\)'
 _GROUP_RE = re.compile(_GROUP)
 _GROUPS = r'(\d++)((?: ' + _GROUP + r')*+)\)'
-_SEE_GLOBAL_RE = re.compile(r'\(see_global ' + _GROUPS)
 _SENSE_BODY_RE = re.compile(r'\(sense_body ' + _GROUPS)
 _CACHE_MAX = 16384
-_GLOBAL: dict[str, tuple | None] = {}
 _SUBS: dict[str, tuple | None] = {}
 
 
@@ -306,11 +304,33 @@ _VALUES = r'(?: ' + _ATOM + r')*+'
 #: a see object ``((name...) value...)``: name tokens may be quoted (team names), values atoms
 _OBJ_RE = re.compile(r'\(\((' + _NAME + r')\)(' + _VALUES + r')\)')
 _SEE_RE = re.compile(r'\(see (\d++)((?: \(\(' + _NAME + r'\)' + _VALUES + r'\))*+)\)')
+_SEE_GLOBAL_OBJ_RE = re.compile(
+    r'\(see_global (\d++)((?: \(\(' + _NAME + r'\)' + _VALUES + r'\))*+)\)')
 _NAME_TOKEN_RE = re.compile(r'"[^"]*"|' + _ATOM)
 _NAMES: dict[str, tuple] = {}
-#: value token -> ``_num(atom(token))``: its float, or None (not a number)
-_NUMS: dict[str, float | None] = {}
-_MISS = object()
+#: value token -> ``_num(atom(token))``: its float, or ``_NOT_NUM`` (not a number)
+_NUMS: dict[str, object] = {}
+_NOT_NUM = object()
+#: one value token that ``atom`` makes a number (rcssserver's INT, REAL or EXP), for which
+#: ``float(token)`` is ``_num(atom(token))``. The one exception is kept out: an INT that is a
+#: negative zero (``-0``) is the int 0, so ``0.0``, where ``float`` would give ``-0.0``.
+_NUM_TOKEN = (r'(?:-(?!0++(?: |\Z))|\+)?'
+              r'(?:[0-9]*+\.[0-9]++(?:[eE][+-]?[0-9]++)?|[0-9]++(?:[eE][+-]?[0-9]++)?)')
+_ALL_NUMS_RE = re.compile(r'(?: ' + _NUM_TOKEN + r')++')
+
+
+def _values(vals_text: str) -> list[float | None]:
+    """The values of one see object (``" 12.2 -4 0.244"``): each ``_num(atom(token))``.
+
+    A see object's values change every cycle for a moving player, so neither they nor their
+    tokens are worth remembering: when every token is a number of the server's forms (the
+    case every cycle), one C-level ``float`` over the split text reads them all."""
+    if _ALL_NUMS_RE.fullmatch(vals_text):
+        return [*map(float, vals_text.split())]
+    if not vals_text:
+        return []
+    # cut at the spaces only: other whitespace (a no-break space) belongs to its atom
+    return [_num(atom(t)) for t in vals_text[1:].split(" ")]
 
 
 def _fast_see(text: str) -> tuple[str, object] | None:
@@ -320,7 +340,7 @@ def _fast_see(text: str) -> tuple[str, object] | None:
     m = _SEE_RE.fullmatch(text)
     if m is None:
         return None
-    names, nums, miss = _NAMES, _NUMS, _MISS
+    names, get = _NAMES, _NUMS.get
     objs: list[SeenObject] = []
     append = objs.append
     for name_text, vals_text in _OBJ_RE.findall(m.group(2)):
@@ -331,13 +351,10 @@ def _fast_see(text: str) -> tuple[str, object] | None:
             _remember(names, name_text, name)
         if not name or not vals_text:
             continue
-        vals = [nums.get(t, miss) for t in vals_text[1:].split(" ")]
-        if miss in vals:
-            for i, t in enumerate(vals_text[1:].split(" ")):
-                if vals[i] is miss:
-                    vals[i] = _num(atom(t))
-                    _remember(nums, t, vals[i])
+        vals = [*map(get, vals_text[1:].split(" "))]
         if None in vals:
+            vals = [_token_value(t) for t in vals_text[1:].split(" ")]
+        if _NOT_NUM in vals:
             continue
         n = len(vals)
         if n == 1:
@@ -351,40 +368,45 @@ def _fast_see(text: str) -> tuple[str, object] | None:
     return "see", See(int(atom(m.group(1))), objs)
 
 
-def _global_fields(item: list) -> tuple | None:
-    """What ``_see_global`` makes of one item: GlobalObject fields, or None (skipped)."""
-    if not item or not isinstance(item[0], list):
-        return None
-    name = tuple(str(t) if isinstance(t, Quoted) else t for t in item[0])
-    vals = [float(v) for v in item[1:] if _num(v) is not None]
-    if len(vals) < 2:
-        return None
-    name[0]  # noqa: B018 - an empty name is an IndexError, as in _see_global: the generic path
-    return (name, *vals[:6])
+def _token_value(t: str) -> object:
+    """``_num(atom(t))``, remembered in ``_NUMS`` (``_NOT_NUM`` for a token that is no number,
+    so that a miss of the cache is the one None)."""
+    v = _NUMS.get(t)
+    if v is None:
+        num = _num(atom(t))
+        v = _NOT_NUM if num is None else num
+        _remember(_NUMS, t, v)
+    return v
 
 
 def _fast_see_global(text: str) -> tuple[str, object] | None:
-    m = _SEE_GLOBAL_RE.fullmatch(text)
+    """The ball and the moving players read new values every cycle, so a message of the see's
+    shape (every object a name and atoms) is read like a see (:func:`_values`, the non-numbers
+    left out as ``_see_global`` does)."""
+    m = _SEE_GLOBAL_OBJ_RE.fullmatch(text)
     if m is None:
         return None
-    cache = _GLOBAL
+    names = _NAMES
     ball = None
     players: list[GlobalObject] = []
-    for g in _GROUP_RE.findall(m.group(2)):
-        fields = cache.get(g, cache)
-        if fields is cache:
-            try:
-                fields = _global_fields(parse(g))
-            except IndexError:
-                return None
-            _remember(cache, g, fields)
-        if fields is None:
+    for name_text, vals_text in _OBJ_RE.findall(m.group(2)):
+        name = names.get(name_text)
+        if name is None:
+            name = tuple(str(v) if isinstance(v, Quoted) else v
+                         for v in map(atom, _NAME_TOKEN_RE.findall(name_text)))
+            _remember(names, name_text, name)
+        if not name:
+            return None  # the generic path's IndexError: an empty name is malformed
+        vals = _values(vals_text)
+        if None in vals:
+            vals = [v for v in vals if v is not None]
+        if len(vals) < 2:
             continue
-        obj = GlobalObject(*fields)
-        if obj.name[0] == "b":
-            ball = obj
-        elif obj.name[0] == "p":
-            players.append(obj)
+        kind = name[0]
+        if kind == "b":
+            ball = GlobalObject(name, *vals[:6])  # type: ignore[arg-type]
+        elif kind == "p":
+            players.append(GlobalObject(name, *vals[:6]))  # type: ignore[arg-type]
     return "see_global", SeeGlobal(int(atom(m.group(1))), ball, players)
 
 
@@ -401,12 +423,7 @@ def _fast_sense_body(text: str) -> tuple[str, object] | None:
     for g in _GROUP_RE.findall(m.group(2)):
         entry = cache.get(g, cache)
         if entry is cache:
-            sub = parse(g)
-            entry = None
-            if sub and isinstance(sub[0], str):
-                args = sub[1:]
-                entry = (sub[0], tuple(args), any(isinstance(a, list) for a in args),
-                         *_field_action(sub[0], args))
+            entry = _sense_group(g)
             _remember(cache, g, entry)
         if entry is None:
             continue
@@ -415,9 +432,38 @@ def _fast_sense_body(text: str) -> tuple[str, object] | None:
         raw[head] = [a[:] if isinstance(a, list) else a for a in args] if nested else list(args)
         if action == _COUNT:
             counts[head] = value
+        elif action == _STAMINA:
+            sb.stamina, sb.effort = value  # type: ignore[misc]
+        elif action == _SPEED:
+            sb.speed, sb.speed_dir = value  # type: ignore[misc]
         elif action is not None:
             _apply(sb, head, action, value)
     return "sense_body", sb
+
+
+#: a group of atoms only, one space apart: ``(stamina 7475 1 129925)``
+_FLAT_RE = re.compile(r'\(([^\s()"]++)((?: [^\s()"]++)*+)\)')
+
+
+def _sense_group(g: str) -> tuple | None:
+    """A sense_body group's cache entry: (head, args, nested, action, value), or None.
+
+    The stamina and speed groups read new values every cycle, so they miss the cache; a flat
+    group is cut at its spaces (its tree is its atoms), any other read by the generic parser."""
+    m = _FLAT_RE.fullmatch(g)
+    if m is not None:
+        head = atom(m.group(1))
+        args: list = [*map(atom, m.group(2).split(" ")[1:])]
+        nested = False
+    else:
+        sub = parse(g)
+        if not sub:
+            return None
+        head, args = sub[0], sub[1:]
+        nested = any(isinstance(a, list) for a in args)
+    if not isinstance(head, str):
+        return None
+    return (head, tuple(args), nested, *_field_action(head, args))
 
 
 _FAST = {"(see ": _fast_see, "(see_": _fast_see_global, "(sens": _fast_sense_body}
