@@ -331,6 +331,9 @@ async def _watch_stop(scope: trio.CancelScope, stopped: list[ClientStopped], sig
                 return stop("the process that started this one is gone", 128 + signal.SIGHUP)
 
 
+AFTER_WAIT_S = 240.0
+
+
 async def _drive(agent: Agent, host: str, port: int, timeout: float, init_attempts: int,
                  init_wait: float, ready_file: str | None,
                  after_file: str | None, own_thread: bool = False) -> ClientStats:
@@ -339,11 +342,13 @@ async def _drive(agent: Agent, host: str, port: int, timeout: float, init_attemp
     reason = "finished"
     try:
         if after_file:
-            with trio.move_on_after(120.0) as waited:
+            # longer than a runner waits for its server to load its kernels (180 s): the
+            # first client of a run waits for the server's ready file
+            with trio.move_on_after(AFTER_WAIT_S) as waited:
                 while not os.path.exists(after_file):
                     await trio.sleep(0.01)
             if waited.cancelled_caught:
-                raise ClientError(f"{after_file} did not appear within 120 s")
+                raise ClientError(f"{after_file} did not appear within {AFTER_WAIT_S:.0f} s")
         reply = await conn.open(agent.init_message(), attempts=init_attempts, wait=init_wait)
         for head, rec in parse_datagram(reply):
             if head == "error":

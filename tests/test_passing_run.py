@@ -182,3 +182,36 @@ def test_a_port_taken_while_the_server_starts_gives_three_fresh_ones(tmp_path: P
         held.close()
     assert len(calls) == 2 and calls[1][0] != calls[0][0]
     assert len(_rows(tmp_path / "run" / "trainer_episodes.csv")) == 2
+
+
+def test_the_clients_start_beside_the_server_and_connect_once_it_is_ready(tmp_path: Path) -> None:
+    """The clients load their imports and kernels while the server loads its own: a server
+    command that starts only once the first attacker's process exists (its log file, which
+    the runner opens when it starts it) would wait for ever if the runner still waited for
+    the server before starting the clients. They connect only after the runner's
+    ``server.ready``, written once the server holds its three ports."""
+    import sys
+    import textwrap
+
+    if RCSS:
+        pytest.skip("the wrapper starts rolesoccer-server")
+    wrapper = tmp_path / "late-server"
+    wrapper.write_text(textwrap.dedent(f"""\
+        #!{sys.executable}
+        import os, sys, time
+        # the runner starts the server in its log folder, the clients' logs beside it
+        end = time.monotonic() + 30
+        while not os.path.exists("attacker1.log"):
+            if time.monotonic() > end:
+                sys.exit("late-server: no attacker was started beside the server")
+            time.sleep(0.02)
+        os.execv(sys.executable, [sys.executable, "-m", "server", *sys.argv[1:]])
+        """))
+    wrapper.chmod(0o755)
+    out = tmp_path / "run"
+    assert _train(out, "role", 2, 3, "--server-cmd", str(wrapper)) == 0
+    assert len(_rows(out / "trainer_episodes.csv")) == 2
+    ports = (out / "logs" / "server.ready").read_text().split()
+    assert len(ports) == 3 and all(p.isdigit() for p in ports)
+    ready = (out / "logs" / "server.ready").stat().st_mtime
+    assert ready <= (out / "logs" / "attacker1.ready").stat().st_mtime

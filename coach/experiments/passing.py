@@ -326,24 +326,41 @@ class Run:
             libdir = str(Path(exe).resolve().parent)
             env["LD_LIBRARY_PATH"] = libdir + (":" + env["LD_LIBRARY_PATH"]
                                                if env.get("LD_LIBRARY_PATH") else "")
+        # The clients start with the server: their imports and compiled kernels load while
+        # the server loads its own, and the first one connects once the server holds its
+        # ports (the runner writes server.ready then), so none races a server still starting.
         # The ports were free when chosen, but another process may bind one of them in the
         # second the server takes to start (an ephemeral port of anything on the machine):
-        # then the server says so and exits, and it is started again on three fresh ports.
+        # then the server says so and exits, and server and clients start again on three fresh
+        # ports (the clients have not connected: they were waiting for server.ready).
+        server_ready = self.logs / "server.ready"
         for attempt in range(3):
+            server_ready.unlink(missing_ok=True)
             self._spawn("server", [*cmd, f"server::port={self.port}",
                                    f"server::coach_port={self.coach_port}",
                                    f"server::olcoach_port={self.olcoach_port}",
                                    *SERVER_ARGS, *seed_args, *shlex.split(a.server_args),
                                    *(["server::synch_mode=false"] if a.real_time else [])],
                         env=env)
+            self._clients()
             try:
                 self._wait_server_bound()
                 break
             except _PortsTaken:
                 if attempt == 2:
                     raise
-                self.procs = [(n, p) for n, p in self.procs if n != "server"]
+                for _name, p in self.procs:
+                    p.kill()
+                    p.wait()
+                self.procs = []
                 self.port, self.coach_port, self.olcoach_port = free_udp_ports(3)
+        server_ready.write_text(f"{self.port} {self.coach_port} {self.olcoach_port}\n")
+        self._wait_connected()
+
+    def _clients(self) -> None:
+        """Start the four clients; each connects after the one before it (sides and numbers
+        follow the order), the first after the server is ready."""
+        a = self.args
         for unum in (1, 2):
             extra = ["--design", a.design, "--seed", str(a.seed * 1000 + unum),
                      "--out", str(self.out), "--version", str(a.version),
@@ -356,7 +373,7 @@ class Run:
                 if getattr(a, "snapshot_every", 0):
                     extra += ["--snapshot-every", str(a.snapshot_every)]
             self._client("agents.passing.attacker", f"attacker{unum}", extra, self.port,
-                         after=f"attacker{unum - 1}" if unum > 1 else None)
+                         after=f"attacker{unum - 1}" if unum > 1 else "server")
         self._client("agents.goalie", "goalie",
                      ["--version", str(a.version), *(["--track-shots"] if a.strong_goalie else [])],
                      self.port, after="attacker2")
@@ -365,7 +382,6 @@ class Run:
                       "--max-cycles", str(a.max_cycles),
                       "--csv", str(self.out / "trainer_episodes.csv")], self.coach_port,
                      after="goalie")
-        self._wait_connected()
 
     def trainer(self) -> subprocess.Popen:
         return dict(self.procs)["trainer"]
