@@ -18,12 +18,14 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import json
 import logging
 import math
 import os
 import select
 import signal
 import socket as _stdsocket
+import sys
 import threading
 import time
 from dataclasses import dataclass
@@ -81,8 +83,12 @@ class Connection:
         # ROLESOCCER_CLIENT_TRACE=DIR writes every datagram this client receives and sends to
         # DIR/client-<pid>.trace: the way to see where two runs of a seeded experiment part.
         trace_dir = os.environ.get("ROLESOCCER_CLIENT_TRACE")
+        # Its first line is the process's command line ("## " and JSON), so that the run can be
+        # replayed (bench/client_bench.py); then the init, its reply and every datagram.
         self.trace = (open(os.path.join(trace_dir, f"client-{os.getpid()}.trace"), "w")  # noqa: SIM115
                       if trace_dir else None)
+        if self.trace is not None:
+            self.trace.write("## " + json.dumps(sys.argv) + "\n")
 
     async def open(self, init: str, *, attempts: int = 10, wait: float = 0.5) -> str:
         """Send ``init`` until a reply arrives; the reply's source becomes the peer."""
@@ -102,7 +108,10 @@ class Connection:
                         break
                     self.peer = (src[0], src[1])
                     self.received += 1
-                    return data.decode("latin-1").rstrip("\x00")
+                    reply = data.decode("latin-1").rstrip("\x00")
+                    if self.trace is not None:
+                        self.trace.write(">> " + init + "\n" + reply + "\n")
+                    return reply
         raise ClientError(
             f"no reply from a soccer server at {self.host}:{self.port} "
             f"after {attempts} attempts ({attempts * wait:.1f} s)"
