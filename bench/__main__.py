@@ -21,6 +21,8 @@ SECTIONS = [
     ("sensors (see + sense_body for 22 players)", "bench.sensors_bench"),
     ("carry-track learning", "bench.carrytrack_bench"),
     ("2 vs 1 passing over UDP", "bench.passing_bench"),
+    ("the passing clients' own CPU per cycle (a traced run replayed, no sockets)",
+     "bench.client_bench"),
     ("RL env steps/s (1, 2, 4 envs in parallel) and overhead", "bench.env_bench"),
     ("full 6,000-cycle synch match", "bench.match_bench"),
     ("bytes per cycle to a v4 monitor, plain and zlib", "bench.monitor_compression_bench"),

@@ -186,8 +186,14 @@ def measure(traces: Path, rounds: int = ROUNDS) -> dict:
 
 
 def run(episodes: int = EPISODES, rounds: int = ROUNDS) -> dict:
+    """The ``make bench`` section: one line a client, and the replay's check."""
     with tempfile.TemporaryDirectory() as tmp:
-        return measure(record(Path(tmp), episodes), rounds)
+        result = measure(record(Path(tmp), episodes), rounds)
+    out: dict[str, object] = {f"{k}_cpu_us_per_cycle": r["cpu_us_per_cycle"]
+                              for k, r in result.items()}
+    out["replayed_cycles"] = max(r["cycles"] for r in result.values())
+    out["sends_differing_from_the_run"] = sum(r["sends_differing"] for r in result.values())
+    return out
 
 
 def main(argv: list[str] | None = None) -> int:
