@@ -244,6 +244,8 @@ def parse_datagram(text: str) -> list[tuple[str, object]]:
     yields ``[("malformed", text)]`` instead of raising: a bad datagram must not kill a client.
     """
     stripped = text.rstrip("\x00")
+    if stripped == "(think)":  # every synch cycle's last datagram
+        return [("think", ["think"])]
     fast = _FAST.get(stripped[:5])
     if fast is not None:
         rec = fast(stripped)

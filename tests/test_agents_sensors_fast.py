@@ -36,6 +36,7 @@ MESSAGES = [
     '(see_global 5 ((b) -0 0.5 -0.0 1e2) ((p "A" 1) 1 2 3 4 5 6 k 7) ((p "B" 2 goalie) 1.5 -00 t)'
     ' ((p "C" 3) +2 -1E-3 .25) ((p "D" 4) 1 nan))',
     "(sense_body 7 (stamina 8000.5 1 -0) (speed -0 0) (head_angle -0.0) (kick 3) (turn\t2))",
+    "(think)",
 ]
 
 
@@ -84,7 +85,7 @@ def test_fast_readers_equal_generic(text: str) -> None:
 
 
 def test_fast_path_taken_for_server_shapes() -> None:
-    for text in MESSAGES[:3] + MESSAGES[4:5] + MESSAGES[-2:-1]:
+    for text in MESSAGES[:3] + MESSAGES[4:5] + MESSAGES[-3:-1]:
         assert sensors._FAST[text[:5]](text) is not None
 
 
