@@ -14,7 +14,7 @@ $(STAMP): pyproject.toml
 	$(BIN)/pip install --quiet -e '.[dev]'
 	$(BIN)/python -m compileall -q protocol server agents coach   # bytecode even where Python writes none
 	$(BIN)/python -m server --warm-up   # compiled kernels into numba's cache: a fast first start
-	$(BIN)/python -c "from agents.passing.learner import warm_up; warm_up()"   # the learners' too
+	$(BIN)/python -c "from agents.learning.kernels import warm_up; warm_up()"   # the learners' too
 	touch $(STAMP)
 
 test: $(STAMP) chromium

@@ -101,3 +101,42 @@ def test_select_and_best_use_the_tables():
     q.tables[0][0] = [0.0, 50.0, 0.0]
     assert q.best(0, 0) == 1
     assert q.select(0, 0, 1.0, np.random.default_rng(0)) == 1  # exp(-50) elsewhere
+
+
+def test_plain_and_compiled_learners_give_the_same_numbers() -> None:
+    """The soccer learners run the core as plain Python (``compiled=False``), the carry-track's
+    loops as numba kernels: the same functions, so the same choices, draws and tables bit for
+    bit (``math.exp`` is the C library's exp, which numba calls too)."""
+    shapes = [(5, 2), (3, 3)]
+    plain, fast = (QLambda(shapes, alpha=0.3, gamma=0.9, lam=0.8, compiled=c) for c in (False, True))
+    r_plain, r_fast, walk = (np.random.default_rng(s) for s in (11, 11, 12))
+    for step in range(3000):
+        if step % 40 == 0:
+            plain.begin_episode()
+            fast.begin_episode()
+        role = int(walk.integers(0, 2))
+        state = int(walk.integers(0, shapes[role][0]))
+        temperature = float(walk.choice([0.05, 1.0, 7.0]))
+        a = plain.select(role, state, temperature, r_plain)
+        assert a == fast.select(role, state, temperature, r_fast)
+        assert plain.best(role, state) == fast.best(role, state)
+        nxt_role = int(walk.integers(0, 2))
+        nxt = int(walk.integers(0, shapes[nxt_role][0]))
+        args = (role, state, a, float(walk.normal(0, 3)), nxt_role, nxt,
+                int(walk.integers(-1, shapes[nxt_role][1])), bool(walk.random() < 0.05))
+        plain.update(*args)
+        fast.update(*args)
+    assert plain.q.tobytes() == fast.q.tobytes() and plain.traces() == fast.traces()
+    assert r_plain.bit_generator.state == r_fast.bit_generator.state
+
+
+def test_a_soccer_learner_does_not_load_numba() -> None:
+    """An attacker's start: the learner is plain Python, so numba (a second of CPU to import
+    and initialise) is never loaded; the carry-track's kernels still come from the package."""
+    import subprocess
+    import sys
+
+    code = ("import sys, agents.passing.attacker as a; a.warm_up(); "
+            "assert 'numba' not in sys.modules, 'numba loaded'; "
+            "from agents.learning import boltzmann; assert hasattr(boltzmann, 'py_func')")
+    subprocess.run([sys.executable, "-c", code], check=True, timeout=120)

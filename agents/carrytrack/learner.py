@@ -22,7 +22,8 @@ from numba import njit
 
 from agents.carrytrack import rules
 from agents.carrytrack.world import CarryTrack, Options
-from agents.learning import QLambda, boltzmann, greedy, is_greedy, uniform, watkins_step
+from agents.learning.kernels import boltzmann, greedy, is_greedy, uniform, watkins_step
+from agents.learning.q_lambda import QLambda
 
 POLICIES = ("roles", "flat", "random")
 TRACES = ("replacing", "accumulating")

@@ -17,8 +17,10 @@ view of its slice), so a trace is just a flat index.
 
 Traces are kept sparse: an episode since the last cut touches at most one new (s, a) per step,
 so the trace is a short list of (flat index, value) instead of a full-size array to decay. The
-kernel ``watkins_step`` is compiled with numba; ``QLambda`` is the readable Python face of the
-same kernel, and the fast training loops call the kernel directly on the same arrays.
+update ``watkins_step`` is written once, here, as plain Python; :mod:`agents.learning.kernels`
+compiles it with numba, and the carry-track's fast training loops call that kernel directly on
+the same arrays. ``QLambda`` is the readable face of both: compiled (the default) or plain
+(``compiled=False``: the soccer learners, which then never load numba), the same numbers.
 """
 
 from __future__ import annotations
@@ -26,12 +28,10 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
-from numba import njit
 
-from agents.learning.boltzmann import boltzmann, greedy, is_greedy
+from agents.learning import selection
 
 
-@njit(cache=True)
 def watkins_step(
     q: np.ndarray,
     trace_index: np.ndarray,
@@ -75,6 +75,18 @@ def watkins_step(
     return n_traces
 
 
+class _Plain:
+    """The plain-Python functions, under the names of :mod:`agents.learning.kernels`."""
+
+    boltzmann = staticmethod(selection.boltzmann)
+    greedy = staticmethod(selection.greedy)
+    is_greedy = staticmethod(selection.is_greedy)
+    watkins_step = staticmethod(watkins_step)
+
+
+_PLAIN = _Plain
+
+
 class QLambda:
     """Watkins Q(lambda) for one agent over its role tables, all zero-initialised.
 
@@ -91,8 +103,15 @@ class QLambda:
         lam: float = 0.9,
         replacing: bool = True,
         max_traces: int = 1024,
+        compiled: bool = True,
     ) -> None:
         self.alpha, self.gamma, self.lam, self.replacing = alpha, gamma, lam, replacing
+        if compiled:
+            from agents.learning import kernels as k
+        else:
+            k = _PLAIN  # type: ignore[assignment]
+        self._boltzmann, self._greedy, self._is_greedy, self._watkins_step = (
+            k.boltzmann, k.greedy, k.is_greedy, k.watkins_step)
         self.shapes = [(int(s), int(a)) for s, a in shapes]
         self.offsets = np.cumsum([0] + [s * a for s, a in self.shapes])
         self.q = np.zeros(int(self.offsets[-1]))
@@ -125,11 +144,11 @@ class QLambda:
 
     def select(self, role: int, state: int, temperature: float, rng: np.random.Generator) -> int:
         """A Boltzmann (equation IV.6) action for ``state`` in ``role``: the learning policy."""
-        return int(boltzmann(self.row(role, state), temperature, rng))
+        return int(self._boltzmann(self.row(role, state), temperature, rng))
 
     def best(self, role: int, state: int) -> int:
         """The greedy action (lowest index on ties): the evaluation policy."""
-        return int(greedy(self.row(role, state)))
+        return int(self._greedy(self.row(role, state)))
 
     def traces(self) -> dict[int, float]:
         """The live eligibility traces as {flat index: value}, for inspection and tests."""
@@ -158,8 +177,8 @@ class QLambda:
         else:
             nxt = self.row(next_role, next_state)
             target = float(reward) + self.gamma * float(nxt.max())
-            keep = next_action >= 0 and bool(is_greedy(nxt, next_action))
-        self.n_traces = watkins_step(
+            keep = next_action >= 0 and bool(self._is_greedy(nxt, next_action))
+        self.n_traces = self._watkins_step(
             self.q,
             self.trace_index,
             self.trace_value,

@@ -17,7 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
-from agents.learning import QLambda, boltzmann, greedy
+from agents.learning.q_lambda import QLambda
+from agents.learning.selection import boltzmann, greedy
 
 __all__ = ["LearnConfig", "DecisionLearner", "warm_up"]
 
@@ -42,8 +43,10 @@ class DecisionLearner:
         self.cfg = cfg
         self.rng = rng
         self.learn = learn
+        # plain Python, not the numba kernels (the same numbers): a decision every few cycles
+        # does not pay for the second numba takes to load at a client's start
         self.q = QLambda(shapes, alpha=cfg.alpha, gamma=cfg.gamma, lam=cfg.lam,
-                         replacing=cfg.replacing)
+                         replacing=cfg.replacing, compiled=False)
         self.pending: tuple[int, int, int] | None = None
         self.acc = 0.0
         self.episode_return = 0.0
@@ -110,12 +113,9 @@ class DecisionLearner:
 
 
 def warm_up() -> None:
-    """Load the compiled kernels (numba's cache) now, on a scratch learner and generator.
-
-    The first decision otherwise pays for it: over a second on a busy machine, longer than a
-    synch-mode server waits for a player's ``(done)``, so the server would play that cycle
-    without the player's command and a seeded run would not repeat.
-    """
+    """Run a scratch learner once, before connecting: the first decision in the game then finds
+    its code paths loaded. (The learner is plain Python now; before, this loaded the compiled
+    kernels, which on a busy machine outlasted a synch cycle.)"""
     scratch = DecisionLearner(["a", "b"], [(2, 2), (2, 3)], LearnConfig(),
                               np.random.default_rng(0))
     scratch.begin_episode()

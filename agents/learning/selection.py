@@ -4,19 +4,22 @@ The thesis explores with the Boltzmann distribution of its equation IV.6,
 
     P(a | s) = exp(Q(s, a) / T) / sum_b exp(Q(s, b) / T),
 
-with temperature T = 1. Both functions are compiled with numba so that the fast training loops of
-the carry-track world and of the soccer learners call exactly the code a reader checks here; they
-are equally callable from plain Python. Randomness comes only from the numpy ``Generator`` passed
-in (numba shares its state with the caller), one uniform draw per selection.
+with temperature T = 1. The functions are written once, here, as plain Python.
+:mod:`agents.learning.kernels` compiles these same functions with numba for the carry-track's fast
+training loops; the soccer learners, one decision every few cycles, call them as they are and
+need not load numba at all (a second of a client's start). Both give the same numbers bit for
+bit: ``math.exp`` is the C library's ``exp``, which numba calls too, and numba draws from the
+numpy ``Generator`` passed in exactly as numpy does (sharing its state with the caller), one
+uniform draw per selection.
 """
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
-from numba import njit
 
 
-@njit(cache=True)
 def boltzmann(q_row: np.ndarray, temperature: float, rng: np.random.Generator) -> int:
     """Draw an action index with probability proportional to exp(Q / T).
 
@@ -31,7 +34,7 @@ def boltzmann(q_row: np.ndarray, temperature: float, rng: np.random.Generator) -
     weights = np.empty(n)
     total = 0.0
     for i in range(n):
-        weights[i] = np.exp((q_row[i] - top) / temperature)
+        weights[i] = math.exp((q_row[i] - top) / temperature)
         total += weights[i]
     u = rng.random() * total
     acc = 0.0
@@ -42,7 +45,6 @@ def boltzmann(q_row: np.ndarray, temperature: float, rng: np.random.Generator) -
     return n - 1
 
 
-@njit(cache=True)
 def greedy(q_row: np.ndarray) -> int:
     """The index of the largest Q-value; ties go to the lowest index (deterministic)."""
     best = 0
@@ -52,7 +54,6 @@ def greedy(q_row: np.ndarray) -> int:
     return best
 
 
-@njit(cache=True)
 def is_greedy(q_row: np.ndarray, action: int) -> bool:
     """True when ``action`` ties for the maximum of the row.
 
@@ -66,7 +67,6 @@ def is_greedy(q_row: np.ndarray, action: int) -> bool:
     return q_row[action] == top
 
 
-@njit(cache=True)
 def uniform(n_actions: int, rng: np.random.Generator) -> int:
     """A uniformly random action index (the random-policy baseline); one ``rng.random()`` draw."""
     a = int(rng.random() * n_actions)
