@@ -4,8 +4,10 @@
 (rolesoccer-server, trainer, goalie, two attackers on free 127.0.0.1 ports) and reports the
 episodes and cycles per wall-clock second plus each process's CPU seconds: in synch mode the
 server waits for every ``(done)``, so the CPU split shows whether the time goes to the clients'
-thinking or to waiting. Set ``ROLESOCCER_BENCH_SERVER`` to another server command (e.g. the real
-rcssserver) to compare. Runs alone: ``python bench/passing_bench.py``.
+thinking or to waiting. The wall time is split in two: until the last client has connected (the
+server's and the clients' start, side by side) and the episodes (per cycle). Set
+``ROLESOCCER_BENCH_SERVER`` to another server command (e.g. the real rcssserver) to compare, or
+``RCSSSERVER`` to run it beside. Runs alone: ``python bench/passing_bench.py``.
 """
 
 from __future__ import annotations
@@ -14,6 +16,7 @@ import json
 import os
 import sys
 import tempfile
+import time
 from pathlib import Path
 
 if __package__ in (None, ""):
@@ -34,10 +37,13 @@ def run(episodes: int = EPISODES, design: str = "role") -> dict:
     out.update({f"rcssserver_{k}": v for k, v in theirs.items() if k != "design"})
     a, b = ours["passing_episodes_per_minute"], theirs["passing_episodes_per_minute"]
     out["episodes_per_minute_ratio_ours_to_rcssserver"] = round(a / b, 2) if b else None
+    a, b = ours["episodes_us_per_cycle"], theirs["episodes_us_per_cycle"]
+    out["episodes_cycle_time_ratio_rcssserver_to_ours"] = round(b / a, 2) if a else None
     return out
 
 
 def one(episodes: int, design: str, server: str | None) -> dict:
+    import coach.experiments.passing  # noqa: F401 - imported before the clock starts, for both
     from coach.cli import main
 
     with tempfile.TemporaryDirectory() as tmp:
@@ -46,8 +52,13 @@ def one(episodes: int, design: str, server: str | None) -> dict:
                 "--seed", "1", "--out", str(out), "--no-progress"]
         if server:
             argv += ["--server-cmd", server]
+        started = time.time()
         status = main(argv)
         summary = json.loads((out / "summary.json").read_text())
+        # the run in its two parts: until the last client has connected (the server's and the
+        # clients' start), then the episodes (the trainer's CSV gets its last row at the end)
+        connected = (out / "logs" / "trainer.ready").stat().st_mtime
+        last_row = (out / "trainer_episodes.csv").stat().st_mtime
     if status != 0:
         raise RuntimeError(f"passing run failed with status {status}")
     secs = summary["wall_seconds"]
@@ -61,6 +72,10 @@ def one(episodes: int, design: str, server: str | None) -> dict:
         "cycles_per_second": round(summary["cycles"] / secs, 1) if secs else None,
         "mean_episode_cycles": summary["mean_length"],
         "wall_seconds": secs,
+        "seconds_until_every_client_connected": round(connected - started, 2),
+        "episodes_seconds": round(last_row - connected, 2),
+        "episodes_us_per_cycle": round((last_row - connected) / summary["cycles"] * 1e6)
+        if summary["cycles"] else None,
         "cpu_seconds": cpu,
         "client_cpu_share_of_wall": round(clients / secs, 2) if secs else None,
         "server_cpu_share_of_wall": round(cpu.get("server", 0.0) / secs, 2) if secs else None,
