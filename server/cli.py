@@ -13,6 +13,7 @@ import gc
 import os
 import signal
 import sys
+import time
 from pathlib import Path
 
 import trio
@@ -185,6 +186,11 @@ def main(argv: list[str] | None = None) -> int:
                 print(f"server::{row[0]} = {row[2]}")
             return 0
         if a == "--warm-up":  # fill numba's cache (make install), then exit
+            from server import kernel_cache
+
+            why = kernel_cache.ensure_writable()
+            if why:
+                print(f"rolesoccer-server --warm-up: {why}", file=sys.stderr)
             from server.physics import step as physics
             from server.sensors import vision
 
@@ -209,6 +215,12 @@ def main(argv: list[str] | None = None) -> int:
     def log(msg: str) -> None:
         print(msg, flush=True)
 
+    from server import kernel_cache
+
+    why = kernel_cache.ensure_writable()  # before numba is imported (build_stadium does)
+    started = time.perf_counter()
+    stop_watching = kernel_cache.watch(lambda m: print(f"rolesoccer-server: {m}", flush=True),
+                                       why)
     try:
         stadium = build_stadium(rest, host=host, use_conf=use_conf, log=log)
     except (P.ParamError, ValueError) as exc:
@@ -220,7 +232,11 @@ def main(argv: list[str] | None = None) -> int:
     # Everything loaded so far (numpy, numba and LLVM's objects, the parameter tables: most of
     # the heap) lives as long as the server: kept out of the collector's full passes, which
     # would otherwise scan it all and stall a real-time cycle (the fuzz soak check saw 180 ms).
+    stop_watching()
     gc.freeze()
+    said = kernel_cache.report(time.perf_counter() - started, why)
+    if said:
+        print(f"rolesoccer-server: {said}", flush=True)
     # From here a signal, even before trio's receiver is in place (or after it is gone),
     # shuts the game down with its logs finished.
     _Signals.armed = True
