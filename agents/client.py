@@ -35,7 +35,8 @@ import trio
 from agents.sensors import parse_datagram
 
 __all__ = ["Agent", "ClientError", "ClientStopped", "Connection", "run_agent",
-           "add_connection_arguments", "connection_options"]
+           "take_datagram", "datagrams_to_send", "add_connection_arguments",
+           "connection_options"]
 
 log = logging.getLogger("rolesoccer.client")
 
@@ -374,40 +375,14 @@ async def _drive(agent: Agent, host: str, port: int, timeout: float, init_attemp
             await conn.send(cmd)
         while not agent.finished:
             text = await conn.recv(timeout)
-            stats.messages += 1
-            act_now = False
-            for head, rec in parse_datagram(text):
-                if head == "think":
-                    stats.thinks += 1
-                    act_now = True
-                    continue
-                if head == "error":
-                    stats.errors += 1
-                    stats.last_error = " ".join(map(str, rec[1:]))  # type: ignore[index]
-                    log.debug("server error reply: %s", stats.last_error)
-                elif head == "malformed":
-                    stats.malformed += 1
-                elif head not in agent.KNOWN_HEADS:
-                    stats.unknown += 1
-                if head == "server_param" and agent.synch is None:
-                    vals = dict(x for x in rec[1:] if isinstance(x, list) and len(x) == 2)  # type: ignore[index]
-                    agent.synch = bool(vals.get("synch_mode", 0))
-                agent.on_message(head, rec)
-                if head == agent.act_after and agent.synch is False:
-                    act_now = True
+            act_now = take_datagram(agent, text, stats)
             if agent.finished:
                 if agent.bye_on_finish:
                     await conn.send("(bye)")
                 break
             if act_now:
-                cmds = agent.act()
-                if agent.synch is not False:
-                    cmds = [*cmds, "(done)"]
-                if cmds and agent.one_command_per_datagram:
-                    for c in cmds:
-                        await conn.send(c)
-                elif cmds:
-                    await conn.send("".join(cmds))
+                for datagram in datagrams_to_send(agent):
+                    await conn.send(datagram)
     except ClientError as e:
         reason = str(e)
         raise
@@ -420,6 +395,46 @@ async def _drive(agent: Agent, host: str, port: int, timeout: float, init_attemp
         finally:
             conn.close()
     return stats
+
+
+def take_datagram(agent: Agent, text: str, stats: ClientStats) -> bool:
+    """One datagram from the server into ``agent`` (and ``stats``); True when it must act now.
+
+    The one place that decides what a client does with what it receives: the live loop and
+    the offline replay of a traced run (``bench/client_bench.py``) both go through it."""
+    stats.messages += 1
+    act_now = False
+    for head, rec in parse_datagram(text):
+        if head == "think":
+            stats.thinks += 1
+            act_now = True
+            continue
+        if head == "error":
+            stats.errors += 1
+            stats.last_error = " ".join(map(str, rec[1:]))  # type: ignore[index]
+            log.debug("server error reply: %s", stats.last_error)
+        elif head == "malformed":
+            stats.malformed += 1
+        elif head not in agent.KNOWN_HEADS:
+            stats.unknown += 1
+        if head == "server_param" and agent.synch is None:
+            vals = dict(x for x in rec[1:] if isinstance(x, list) and len(x) == 2)  # type: ignore[index]
+            agent.synch = bool(vals.get("synch_mode", 0))
+        agent.on_message(head, rec)
+        if head == agent.act_after and agent.synch is False:
+            act_now = True
+    return act_now
+
+
+def datagrams_to_send(agent: Agent) -> list[str]:
+    """This cycle's commands as the datagrams to send: ``(done)`` appended in synch mode, one
+    datagram for all or (coaches) one per command."""
+    cmds = agent.act()
+    if agent.synch is not False:
+        cmds = [*cmds, "(done)"]
+    if not cmds:
+        return []
+    return list(cmds) if agent.one_command_per_datagram else ["".join(cmds)]
 
 
 def add_connection_arguments(ap: argparse.ArgumentParser) -> None:

@@ -348,9 +348,7 @@ def _fast_see(text: str) -> tuple[str, object] | None:
     for name_text, vals_text in _OBJ_RE.findall(m.group(2)):
         name = names.get(name_text)
         if name is None:
-            name = tuple(str(v) if isinstance(v, Quoted) else v
-                         for v in map(atom, _NAME_TOKEN_RE.findall(name_text)))
-            _remember(names, name_text, name)
+            name = _new_name(name_text)
         if not name or not vals_text:
             continue
         vals = [*map(get, vals_text[1:].split(" "))]
@@ -368,6 +366,15 @@ def _fast_see(text: str) -> tuple[str, object] | None:
         else:
             append(SeenObject(name, *vals[:6]))  # type: ignore[arg-type]
     return "see", See(int(atom(m.group(1))), objs)
+
+
+def _new_name(name_text: str) -> tuple:
+    """A see object's name tuple from its text (``f p r t``, ``p "Team" 2 goalie``),
+    remembered for the next time the same name is seen."""
+    name = tuple(str(v) if isinstance(v, Quoted) else v
+                 for v in map(atom, _NAME_TOKEN_RE.findall(name_text)))
+    _remember(_NAMES, name_text, name)
+    return name
 
 
 def _token_value(t: str) -> object:
@@ -394,9 +401,7 @@ def _fast_see_global(text: str) -> tuple[str, object] | None:
     for name_text, vals_text in _OBJ_RE.findall(m.group(2)):
         name = names.get(name_text)
         if name is None:
-            name = tuple(str(v) if isinstance(v, Quoted) else v
-                         for v in map(atom, _NAME_TOKEN_RE.findall(name_text)))
-            _remember(names, name_text, name)
+            name = _new_name(name_text)
         if not name:
             return None  # the generic path's IndexError: an empty name is malformed
         vals = _values(vals_text)

@@ -103,14 +103,15 @@ class Trace:
 
 
 def replay(trace: Trace, agent: object) -> tuple[float, int, int]:
-    """Drive ``agent`` with the trace's datagrams as ``agents.client._drive`` does; returns
-    (CPU seconds, cycles, sends that differ from the run's)."""
+    """Drive ``agent`` with the trace's datagrams through the live loop's own steps
+    (``agents.client.take_datagram`` and ``datagrams_to_send``); returns (CPU seconds, cycles,
+    sends that differ from the run's)."""
+    from agents.client import ClientStats, datagrams_to_send, take_datagram
     from agents.sensors import parse_datagram
 
     out: list[str] = []
     send = out.append
     received = trace.received
-    cycles = 0
     t0 = time.process_time()
     send(agent.init_message())
     for head, rec in parse_datagram(received[0]):
@@ -120,34 +121,19 @@ def replay(trace: Trace, agent: object) -> tuple[float, int, int]:
             agent.on_message(head, rec)
     for cmd in agent.after_init():
         send(cmd)
-    for text in received[1:]:
+    stats = ClientStats()
+    for text in received[1:]:  # agents.client._drive's loop, without the socket
         if agent.finished:
             break
-        act_now = False
-        for head, rec in parse_datagram(text):
-            if head == "think":
-                act_now = True
-                cycles += 1
-                continue
-            if head == "server_param" and agent.synch is None:
-                vals = dict(x for x in rec[1:] if isinstance(x, list) and len(x) == 2)
-                agent.synch = bool(vals.get("synch_mode", 0))
-            agent.on_message(head, rec)
-            if head == agent.act_after and agent.synch is False:
-                act_now = True
+        act_now = take_datagram(agent, text, stats)
         if agent.finished:
             if agent.bye_on_finish:
                 send("(bye)")
             break
         if act_now:
-            cmds = agent.act()
-            if agent.synch is not False:
-                cmds = [*cmds, "(done)"]
-            if cmds and agent.one_command_per_datagram:
-                out.extend(cmds)
-            elif cmds:
-                send("".join(cmds))
+            out.extend(datagrams_to_send(agent))
     cpu = time.process_time() - t0
+    cycles = stats.thinks
     n = min(len(out), len(trace.sent))
     differ = sum(1 for a, b in zip(out[:n], trace.sent[:n], strict=True) if a != b)
     return cpu, cycles, differ + abs(len(out) - len(trace.sent))
