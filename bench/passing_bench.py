@@ -14,13 +14,15 @@ from __future__ import annotations
 
 import json
 import os
+import subprocess
 import sys
 import tempfile
 import time
 from pathlib import Path
 
+ROOT = Path(__file__).resolve().parent.parent
 if __package__ in (None, ""):
-    sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+    sys.path.insert(0, str(ROOT))
 
 EPISODES = 150
 
@@ -43,17 +45,18 @@ def run(episodes: int = EPISODES, design: str = "role") -> dict:
 
 
 def one(episodes: int, design: str, server: str | None) -> dict:
-    import coach.experiments.passing  # noqa: F401 - imported before the clock starts, for both
-    from coach.cli import main
-
+    """One run of ``rolesoccer train passing``, as a process of its own: each server's run
+    pays the same runner start (run in this process, the first run also imported the runner's
+    plotting while its clients played, and the second found it loaded)."""
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "bench"
-        argv = ["train", "passing", "--design", design, "--episodes", str(episodes),
-                "--seed", "1", "--out", str(out), "--no-progress"]
+        argv = [sys.executable, "-m", "coach.cli", "train", "passing", "--design", design,
+                "--episodes", str(episodes), "--seed", "1", "--out", str(out), "--no-progress"]
         if server:
             argv += ["--server-cmd", server]
         started = time.time()
-        status = main(argv)
+        status = subprocess.run(argv, cwd=ROOT, stdout=subprocess.DEVNULL,
+                                stderr=subprocess.DEVNULL, check=False).returncode
         summary = json.loads((out / "summary.json").read_text())
         # the run in its two parts: until the last client has connected (the server's and the
         # clients' start), then the episodes (the trainer's CSV gets its last row at the end)
