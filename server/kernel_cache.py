@@ -39,9 +39,15 @@ def _writable(path: Path) -> bool:
     return True
 
 
-def _user_cache() -> Path:
-    """numba's user-wide cache folder on Linux (appdirs: $XDG_CACHE_HOME or ~/.cache)."""
-    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+def _user_cache() -> Path | None:
+    """numba's user-wide cache folder on Linux (appdirs: $XDG_CACHE_HOME or ~/.cache); None
+    when there is no home to put it in (not a folder relative to wherever the server runs)."""
+    base = os.environ.get("XDG_CACHE_HOME")
+    if not base:
+        home = os.path.expanduser("~")
+        if home.startswith("~"):
+            return None
+        base = os.path.join(home, ".cache")
     return Path(base) / "numba"
 
 
@@ -60,11 +66,12 @@ def ensure_writable(dirs: Sequence[Path] | None = None, user_dir: Path | None = 
     root = Path(__file__).resolve().parent
     dirs = [root / d / "__pycache__" for d in KERNEL_DIRS] if dirs is None else list(dirs)
     user = _user_cache() if user_dir is None else user_dir
-    if all(_writable(d) for d in dirs) or _writable(user):
+    if all(_writable(d) for d in dirs) or (user is not None and _writable(user)):
         return None
     where = ", ".join(str(d.parent) for d in dirs if not _writable(d))
     env["NUMBA_CACHE_DIR"] = tempfile.mkdtemp(prefix="rolesoccer-kernels-")
-    return (f"no cache can be written (a read-only install: {where}; nor {user}"
+    return (f"no cache can be written (a read-only install: {where}; nor "
+            + (str(user) if user is not None else "a user cache folder (no home)")
             + (f", nor NUMBA_CACHE_DIR={given}" if given else "") + ")")
 
 
