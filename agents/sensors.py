@@ -305,9 +305,10 @@ _NAME = r'(?:[^()"]++|"[^"]*+")*+'
 _VALUES = r'(?: ' + _ATOM + r')*+'
 #: a see object ``((name...) value...)``: name tokens may be quoted (team names), values atoms
 _OBJ_RE = re.compile(r'\(\((' + _NAME + r')\)(' + _VALUES + r')\)')
-_SEE_RE = re.compile(r'\(see (\d++)((?: \(\(' + _NAME + r'\)' + _VALUES + r'\))*+)\)')
-_SEE_GLOBAL_OBJ_RE = re.compile(
-    r'\(see_global (\d++)((?: \(\(' + _NAME + r'\)' + _VALUES + r'\))*+)\)')
+#: the time, then objects of that shape, each after one space (a see's, a see_global's)
+_OBJECTS = r'(\d++)((?: \(\(' + _NAME + r'\)' + _VALUES + r'\))*+)\)'
+_SEE_RE = re.compile(r'\(see ' + _OBJECTS)
+_SEE_GLOBAL_OBJ_RE = re.compile(r'\(see_global ' + _OBJECTS)
 _NAME_TOKEN_RE = re.compile(r'"[^"]*"|' + _ATOM)
 _NAMES: dict[str, tuple] = {}
 #: value token -> ``_num(atom(token))``: its float, or ``_NOT_NUM`` (not a number)
@@ -322,11 +323,12 @@ _ALL_NUMS_RE = re.compile(r'(?: ' + _NUM_TOKEN + r')++')
 
 
 def _values(vals_text: str) -> list[float | None]:
-    """The values of one see object (``" 12.2 -4 0.244"``): each ``_num(atom(token))``.
+    """The values of one see_global object (``" 12.2 -4 0.244"``): each ``_num(atom(token))``.
 
-    A see object's values change every cycle for a moving player, so neither they nor their
-    tokens are worth remembering: when every token is a number of the server's forms (the
-    case every cycle), one C-level ``float`` over the split text reads them all."""
+    The ball's and the moving players' values change every cycle, with four or more decimals,
+    so neither they nor their tokens are worth remembering (a see's flags are: ``_fast_see``
+    keeps its tokens): when every token is a number of the server's forms (the case every
+    cycle), one C-level ``float`` over the split text reads them all."""
     if _ALL_NUMS_RE.fullmatch(vals_text):
         return [*map(float, vals_text.split())]
     if not vals_text:

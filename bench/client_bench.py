@@ -73,33 +73,33 @@ class Trace:
 
     def agent(self, scratch: Path) -> object:
         """A fresh agent as the traced process built it; its files go to ``scratch``."""
-        args = self.argv[1:]
         if self.name == "attacker":
             from agents.passing import attacker as mod
 
-            ap = argparse.ArgumentParser()
-            mod.add_arguments(ap)
-            ns = ap.parse_args(args)
+            ns = _parsed(mod, self.argv[1:])
             ns.out = scratch
             mod.warm_up()
             return mod.PassingAttacker(mod.config_from_args(ns))
         if self.name == "goalie":
             from agents import goalie as mod
 
-            ap = argparse.ArgumentParser()
-            mod.add_arguments(ap)
-            ns = ap.parse_args(args)
+            ns = _parsed(mod, self.argv[1:])
             return mod.Goalie(ns.team, ns.version, track_shots=ns.track_shots)
         if self.name == "trainer":
             from coach import trainer as mod
 
-            ap = argparse.ArgumentParser()
-            mod.add_arguments(ap)
-            ns = ap.parse_args(args)
+            ns = _parsed(mod, self.argv[1:])
             return mod.PassingTrainer(mod.TrainerConfig(
                 design=ns.design, episodes=ns.episodes, seed=ns.seed, max_cycles=ns.max_cycles,
                 out_csv=scratch / "trainer.csv", state_out=None, resume=None))
         raise ValueError(f"no replay for {self.argv[0]}")
+
+
+def _parsed(module: object, args: list[str]) -> argparse.Namespace:
+    """``args`` read by the client module's own option parser (its ``add_arguments``)."""
+    ap = argparse.ArgumentParser()
+    module.add_arguments(ap)  # type: ignore[attr-defined]
+    return ap.parse_args(args)
 
 
 def replay(trace: Trace, agent: object) -> tuple[float, int, int]:
@@ -144,7 +144,7 @@ def _fresh_caches() -> None:
     from agents import sensors
     from protocol import sexp
 
-    for name in ("_SUBS", "_NAMES", "_NUMS", "_GLOBAL"):
+    for name in ("_SUBS", "_NAMES", "_NUMS", "_GLOBAL"):  # _GLOBAL: older checkouts' readers
         cache = getattr(sensors, name, None)
         if isinstance(cache, dict):
             cache.clear()

@@ -13,7 +13,6 @@ import gc
 import os
 import signal
 import sys
-import time
 from pathlib import Path
 
 import trio
@@ -189,14 +188,17 @@ def main(argv: list[str] | None = None) -> int:
             from server import kernel_cache
 
             why = kernel_cache.ensure_writable()
-            if why:
-                print(f"rolesoccer-server --warm-up: {why}", file=sys.stderr)
+            watch = kernel_cache.CompileWatch(lambda m: print(f"rolesoccer-server: {m}"), why)
             from server.physics import step as physics
             from server.sensors import vision
 
             warm_up()
             vision.warm_up_scene()
             physics.warm_up(physics.PhysicsParams(P.server_params({}), _default_types()))
+            watch.stop()
+            said = watch.report(why)
+            if said:
+                print(f"rolesoccer-server: {said}")
             return 0
         if a == "--no-conf":
             use_conf = False
@@ -218,9 +220,7 @@ def main(argv: list[str] | None = None) -> int:
     from server import kernel_cache
 
     why = kernel_cache.ensure_writable()  # before numba is imported (build_stadium does)
-    started = time.perf_counter()
-    stop_watching = kernel_cache.watch(lambda m: print(f"rolesoccer-server: {m}", flush=True),
-                                       why)
+    watch = kernel_cache.CompileWatch(lambda m: print(f"rolesoccer-server: {m}", flush=True), why)
     try:
         stadium = build_stadium(rest, host=host, use_conf=use_conf, log=log)
     except (P.ParamError, ValueError) as exc:
@@ -232,9 +232,9 @@ def main(argv: list[str] | None = None) -> int:
     # Everything loaded so far (numpy, numba and LLVM's objects, the parameter tables: most of
     # the heap) lives as long as the server: kept out of the collector's full passes, which
     # would otherwise scan it all and stall a real-time cycle (the fuzz soak check saw 180 ms).
-    stop_watching()
+    watch.stop()
     gc.freeze()
-    said = kernel_cache.report(time.perf_counter() - started, why)
+    said = watch.report(why)
     if said:
         print(f"rolesoccer-server: {said}", flush=True)
     # From here a signal, even before trio's receiver is in place (or after it is gone),

@@ -10,8 +10,8 @@ cases still compile at a start, and a user should know why the server is silent 
   numba would refuse to load the kernels ("no locator available"), so the server points
   ``NUMBA_CACHE_DIR`` at a fresh temporary folder and compiles at every start.
 
-Either way the server says so when the first compilation begins (:func:`watch`), and once
-more before its Listening line how many kernels it compiled and how long that took
+Either way the server says so when the first compilation begins (:class:`CompileWatch`), and
+once more before its Listening line how many kernels it compiled and how long that took
 (:func:`report`). :func:`ensure_writable` must run before numba is imported.
 """
 
@@ -20,10 +20,11 @@ from __future__ import annotations
 import os
 import sys
 import tempfile
+import time
 from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
 
-__all__ = ["ensure_writable", "watch", "report", "compiled_kernels"]
+__all__ = ["ensure_writable", "CompileWatch", "report", "compiled_kernels"]
 
 #: the server's folders with compiled kernels: numba caches each beside its source
 KERNEL_DIRS = ("physics", "sensors", "logs")
@@ -66,36 +67,49 @@ def ensure_writable(dirs: Sequence[Path] | None = None, user_dir: Path | None = 
     root = Path(__file__).resolve().parent
     dirs = [root / d / "__pycache__" for d in KERNEL_DIRS] if dirs is None else list(dirs)
     user = _user_cache() if user_dir is None else user_dir
-    if all(_writable(d) for d in dirs) or (user is not None and _writable(user)):
+    unwritable = [d for d in dirs if not _writable(d)]
+    if not unwritable or (user is not None and _writable(user)):
         return None
-    where = ", ".join(str(d.parent) for d in dirs if not _writable(d))
+    where = ", ".join(str(d.parent) for d in unwritable)
     env["NUMBA_CACHE_DIR"] = tempfile.mkdtemp(prefix="rolesoccer-kernels-")
     return (f"no cache can be written (a read-only install: {where}; nor "
             + (str(user) if user is not None else "a user cache folder (no home)")
             + (f", nor NUMBA_CACHE_DIR={given}" if given else "") + ")")
 
 
-def watch(say: Callable[[str], None], why: str | None) -> Callable[[], None]:
-    """Call ``say`` once, when numba starts to compile a kernel (it loaded none from its cache);
-    returns the function that stops watching. Imports numba: after :func:`ensure_writable`."""
-    from numba.core import event
+class CompileWatch:
+    """Says once, through ``say``, that numba has started to compile a kernel (it loaded none
+    of this start's from its cache), and keeps when (``started``, ``time.perf_counter``; None
+    while nothing was compiled). Imports numba: make it after :func:`ensure_writable`."""
 
-    said: list[bool] = []
+    def __init__(self, say: Callable[[str], None], why: str | None) -> None:
+        from numba.core import event
 
-    class _FirstCompile(event.Listener):
-        def on_start(self, ev: object) -> None:
-            if not said:
-                said.append(True)
-                say("compiling the physics and sensor kernels, 20-60 s: "
-                    + (f"{why}, so again at every start" if why else
-                       "numba's cache is empty or stale (make install fills it), so once"))
+        self.started: float | None = None
+        watch = self
 
-        def on_end(self, ev: object) -> None:
-            pass
+        class _FirstCompile(event.Listener):
+            def on_start(self, ev: object) -> None:
+                if watch.started is None:
+                    watch.started = time.perf_counter()
+                    say("compiling the physics and sensor kernels, 20-60 s: "
+                        + (f"{why}, so again at every start" if why else
+                           "numba's cache is empty or stale (make install fills it), so once"))
 
-    listener = _FirstCompile()
-    event.register("numba:compile", listener)
-    return lambda: event.unregister("numba:compile", listener)
+            def on_end(self, ev: object) -> None:
+                pass
+
+        self._event, self._listener = event, _FirstCompile()
+        event.register("numba:compile", self._listener)
+
+    def stop(self) -> None:
+        self._event.unregister("numba:compile", self._listener)
+
+    def report(self, why: str | None) -> str | None:
+        """:func:`report` of the time since the first compilation began, or None."""
+        if self.started is None:
+            return None
+        return report(time.perf_counter() - self.started, why)
 
 
 def compiled_kernels(modules: Iterable[object] | None = None) -> list[str]:

@@ -57,12 +57,13 @@ def test_a_compiled_kernel_is_said_once_and_counted(tmp_path: Path, monkeypatch)
     import numba
 
     monkeypatch.setattr(numba.config, "CACHE_DIR", str(tmp_path))
-    stop = kernel_cache.watch(said.append, None)
+    watch = kernel_cache.CompileWatch(said.append, None)
     try:
         first = load()
         assert first.twice(2.0) == 4.0 and first.thrice(1.0) == 3.0
     finally:
-        stop()
+        watch.stop()
+    assert watch.started is not None
     assert len(said) == 1 and "once" in said[0]
     assert kernel_cache.compiled_kernels([first]) == ["thrice", "twice"]
     line = kernel_cache.report(12.34, None, [first])

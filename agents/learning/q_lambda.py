@@ -75,18 +75,6 @@ def watkins_step(
     return n_traces
 
 
-class _Plain:
-    """The plain-Python functions, under the names of :mod:`agents.learning.kernels`."""
-
-    boltzmann = staticmethod(selection.boltzmann)
-    greedy = staticmethod(selection.greedy)
-    is_greedy = staticmethod(selection.is_greedy)
-    watkins_step = staticmethod(watkins_step)
-
-
-_PLAIN = _Plain
-
-
 class QLambda:
     """Watkins Q(lambda) for one agent over its role tables, all zero-initialised.
 
@@ -108,10 +96,11 @@ class QLambda:
         self.alpha, self.gamma, self.lam, self.replacing = alpha, gamma, lam, replacing
         if compiled:
             from agents.learning import kernels as k
+
+            fns = (k.boltzmann, k.greedy, k.is_greedy, k.watkins_step)
         else:
-            k = _PLAIN  # type: ignore[assignment]
-        self._boltzmann, self._greedy, self._is_greedy, self._watkins_step = (
-            k.boltzmann, k.greedy, k.is_greedy, k.watkins_step)
+            fns = (selection.boltzmann, selection.greedy, selection.is_greedy, watkins_step)
+        self._boltzmann, self._greedy, self._is_greedy, self._watkins_step = fns
         self.shapes = [(int(s), int(a)) for s, a in shapes]
         self.offsets = np.cumsum([0] + [s * a for s, a in self.shapes])
         self.q = np.zeros(int(self.offsets[-1]))
