@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: install test bench soak lint demo clean conform capture chromium
+.PHONY: install kernels test bench soak lint demo clean conform capture chromium
 
 install: $(STAMP)
 
@@ -13,17 +13,22 @@ $(STAMP): pyproject.toml
 	$(BIN)/pip install --quiet --upgrade pip
 	$(BIN)/pip install --quiet -e '.[dev]'
 	$(BIN)/python -m compileall -q protocol server agents coach   # bytecode even where Python writes none
-	$(BIN)/python -m server --warm-up   # compiled kernels into numba's cache: a fast first start
+	$(BIN)/python -m server --warm-up   # kernels into numba's cache and built ahead of time
 	$(BIN)/python -c "from agents.learning.kernels import warm_up; warm_up()"   # the learners' too
 	touch $(STAMP)
 
-test: $(STAMP) chromium
+# After an edit of the server: numba's cache and the kernels built ahead of time made anew (a
+# second when nothing changed), so that tests and figures are of the code as it is.
+kernels: $(STAMP)
+	$(BIN)/python -m server --warm-up
+
+test: kernels chromium
 	$(BIN)/ruff check protocol server agents coach tests bench
 	$(BIN)/python -m tests.differential.conform
 	$(BIN)/python -m pytest
 
 # Replay every stored rcssserver reference against rolesoccer-server (needs no rcssserver).
-conform: $(STAMP)
+conform: kernels
 	$(BIN)/python -m tests.differential.conform
 
 # Refresh the references from a real rcssserver 19.0.0: make capture RCSSSERVER=/path/to/rcssserver
@@ -43,7 +48,7 @@ chromium:
 	    >/dev/null || echo "chromium could not be installed: the browser tests will be skipped"; \
 	  else echo "no chromium (apt-get install chromium): the browser tests will be skipped"; fi; }
 
-bench: $(STAMP)
+bench: kernels
 	$(BIN)/python -m bench
 
 # Reliability checks with real server processes (not part of make test, which runs their short

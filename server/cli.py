@@ -34,7 +34,8 @@ Options:
   --version         print the version
   --list-params     print every parameter with its default and exit
   --no-conf         do not read server.conf / player.conf
-  --warm-up         compile the kernels into numba's cache and exit (make install does)
+  --warm-up         compile the kernels into numba's cache, build them ahead of time, and exit
+                    (make install does)
 
 Parameters use rcssserver's names, e.g.:
   server::port=6000 server::coach_port=6001 server::olcoach_port=6002
@@ -73,15 +74,11 @@ def build_stadium(argv: list[str], host: str = "127.0.0.1", use_conf: bool = Tru
 
 
 def warm_up() -> None:
-    """Compile, or load from numba's cache, the sensor kernels before any socket opens: a first
-    ``see`` must not stall the game (the physics kernels load in ``init_weather``)."""
-    from server.logs import show_table
-    from server.sensors import body_sensor, coach_vision, vision
+    """Compile, or load, the sensor kernels before any socket opens: a first ``see`` must not
+    stall the game (the physics kernels load in ``init_weather``)."""
+    from server.kernel_build import warm_up_sensors
 
-    vision.warm_up()
-    body_sensor.warm_up()
-    coach_vision.warm_up()
-    show_table.warm_up()
+    warm_up_sensors()
 
 
 async def _serve(stadium) -> None:
@@ -184,21 +181,20 @@ def main(argv: list[str] | None = None) -> int:
             for row in P.SERVER_PARAMS:
                 print(f"server::{row[0]} = {row[2]}")
             return 0
-        if a == "--warm-up":  # fill numba's cache (make install), then exit
+        if a == "--warm-up":  # fill numba's cache and build the kernels (make install), exit
+            os.environ["ROLESOCCER_KERNELS"] = "jit"  # numba's cache is what this warms
             from server import kernel_cache
 
             why = kernel_cache.ensure_writable()
             watch = kernel_cache.CompileWatch(lambda m: print(f"rolesoccer-server: {m}"), why)
-            from server.physics import step as physics
-            from server.sensors import vision
+            from server import kernel_build
 
-            warm_up()
-            vision.warm_up_scene()
-            physics.warm_up(physics.PhysicsParams(P.server_params({}), _default_types()))
+            kernel_build.warm_up_all()
             watch.stop()
             said = watch.report(why)
             if said:
                 print(f"rolesoccer-server: {said}")
+            print(f"rolesoccer-server: {kernel_build.ensure_built()}", flush=True)
             return 0
         if a == "--no-conf":
             use_conf = False
@@ -256,9 +252,3 @@ def main(argv: list[str] | None = None) -> int:
         _Signals.armed = False
         _shutdown(stadium, "Server Killed. Exiting...")
     return 0
-
-
-def _default_types() -> list:
-    from protocol.player_types import generate
-
-    return generate(P.player_params({}), P.server_params({}))

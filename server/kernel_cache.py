@@ -80,12 +80,19 @@ def ensure_writable(dirs: Sequence[Path] | None = None, user_dir: Path | None = 
 class CompileWatch:
     """Says once, through ``say``, that numba has started to compile a kernel (it loaded none
     of this start's from its cache), and keeps when (``started``, ``time.perf_counter``; None
-    while nothing was compiled). Imports numba: make it after :func:`ensure_writable`."""
+    while nothing was compiled). Imports numba: make it after :func:`ensure_writable`. With the
+    kernels built ahead of time (server.physics.compiled) nothing compiles: it watches nothing
+    and numba is not imported."""
 
     def __init__(self, say: Callable[[str], None], why: str | None) -> None:
-        from numba.core import event
+        from server.physics import compiled
 
         self.started: float | None = None
+        self._event = None
+        if compiled.mode() == "aot":
+            return
+        from numba.core import event
+
         watch = self
 
         class _FirstCompile(event.Listener):
@@ -103,7 +110,9 @@ class CompileWatch:
         event.register("numba:compile", self._listener)
 
     def stop(self) -> None:
-        self._event.unregister("numba:compile", self._listener)
+        if self._event is not None:
+            self._event.unregister("numba:compile", self._listener)
+            self._event = None
 
     def report(self, why: str | None) -> str | None:
         """:func:`report` of the time since the first compilation began, or None."""

@@ -14,7 +14,8 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
-from numba import njit
+
+from server.physics.compiled import njit
 
 # the columns, one row per slot
 POS, VEL, BODY, NECK, ARM, FD, FA = 0, 2, 4, 5, 6, 8, 9

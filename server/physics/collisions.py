@@ -25,8 +25,8 @@ import math
 from typing import Any
 
 import numpy as np
-from numba import njit
 
+from server.physics.compiled import njit
 from server.physics.params_view import PhysicsParams, slowness_on_top, team_noise
 from server.physics.world import (
     BALL_COLLIDE,

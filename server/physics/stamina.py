@@ -22,9 +22,9 @@ import math
 from typing import Any
 
 import numpy as np
-from numba import njit
 
 from server.physics.commands import LEG_BIPED, LEG_DASH
+from server.physics.compiled import njit
 from server.physics.params_view import PhysicsParams, slowness_on_top, team_noise
 from server.physics.vecmath import DEG2RAD, RAD2DEG, _fmax, _fmin, bound, normalize_angle
 from server.physics.world import World

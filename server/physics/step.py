@@ -45,10 +45,10 @@ from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
-from numba import njit
 
 from server.physics import commands as C
 from server.physics.collisions import collisions, inc_ball, inc_players
+from server.physics.compiled import njit
 from server.physics.kick import _notify, goalie_catch, kick, tackle
 from server.physics.modes import MOVE_MODES, STOPPED_MOVING_MODES
 from server.physics.params_view import PhysicsParams, ensure_params, team_noise
@@ -391,7 +391,7 @@ def _reset_state(state, shown_state, kick_cycles, tackle_cycles, foul_cycles):  
     the transient ones are cleared unless their action still runs."""
     for s in range(state.shape[0]):
         shown_state[s] = state[s]
-        keep = _KEEP
+        keep = np.int64(_KEEP)  # an int64 for every pipeline (numba.pycc types a bare global as its literal)
         if kick_cycles[s] > 0:
             keep |= KICK | KICK_FAULT
         if tackle_cycles[s] > 0:

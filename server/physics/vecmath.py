@@ -10,7 +10,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+
+from server.physics.compiled import njit
 
 DEG2RAD = np.pi / 180.0
 RAD2DEG = 180.0 / np.pi

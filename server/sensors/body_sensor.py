@@ -19,13 +19,13 @@ import math
 from functools import lru_cache
 
 import numpy as np
-from numba import njit
 
 from protocol.sensor_formats import (
     SPEED_DIR_VERSION,
     STAMINA_CAPACITY_VERSION,
     sense_body_fields,
 )
+from server.physics.compiled import njit
 from server.sensors.see_kernel import deg_to_rad, heading, normalize_angle
 from server.sensors.see_numtext import write_g, write_int, write_uint
 

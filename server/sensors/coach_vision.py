@@ -14,9 +14,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
 from protocol.numfmt import fmt
+from server.physics.compiled import njit
 from server.physics.vecmath import int_cast, rint_int
 from server.physics.world import (
     CARD_RED,

@@ -21,8 +21,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from server.physics.compiled import njit
 from server.sensors.see_numtext import D_MARK, G_MARK, write_g, write_int, write_uint
 
 # numba caches a compiled kernel per source file, with see_numtext's writers compiled into it:

@@ -12,7 +12,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+
+from server.physics.compiled import njit
 
 G_MARK = 1
 D_MARK = 2

@@ -1,0 +1,201 @@
+"""Build the server's kernels ahead of time into one extension module (``numba.pycc``).
+
+Why: a start that imports numba and loads its cached kernels spends about half a second on
+it, and each call pays numba's dispatcher; the built module imports in milliseconds and calls
+straight into the compiled code (:mod:`server.physics.compiled` explains how it is used and
+when it is not).
+
+``python -m server --warm-up`` runs this in a fresh process (``python -m server.kernel_build``)
+with numba's JIT and an empty numba cache of its own: then every kernel the warm-ups reach is
+compiled in that process, kernels called only by kernels too, and numba knows each one's
+argument types, which the build exports them with. A kernel compiled for more than one set of
+types is left to numba (a built function has one). The module and a file with each export's
+argument types (for ``ROLESOCCER_KERNEL_CHECK``) go beside the server's sources; older builds
+are removed. Without a C compiler, numba.pycc or a writable folder the build says why and the
+server keeps numba's JIT.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+import warnings
+from pathlib import Path
+from typing import Any
+
+__all__ = ["build", "build_in_fresh_process", "ensure_built", "arg_spec", "warm_up_all",
+           "warm_up_sensors"]
+
+_SERVER = Path(__file__).resolve().parent
+
+
+def arg_spec(t: Any) -> list | None:
+    """What :mod:`server.physics.compiled` checks an argument of numba type ``t`` against;
+    None for a type a built function cannot take."""
+    from numba.core import types
+
+    if isinstance(t, types.Array):
+        return ["array", str(t.dtype), t.ndim, t.layout, bool(t.mutable)]
+    if isinstance(t, (types.Literal, types.Omitted)):
+        return None
+    if isinstance(t, types.Boolean):
+        return ["bool"]
+    if isinstance(t, types.Integer):
+        return ["int"]
+    if isinstance(t, types.Float):
+        return ["float"]
+    if isinstance(t, types.BaseTuple):
+        subs = [arg_spec(x) for x in t.types]
+        return None if any(s is None for s in subs) else ["tuple", subs]
+    return None
+
+
+def _types_alone(func: Any, signature: Any) -> bool:
+    """Whether numba.pycc can type ``func`` as an export of its own. A few kernels that numba
+    compiles as callees fail there (two module constants assigned to one local are typed as
+    two literals); they are only called by kernels, which compile them as callees."""
+    from numba.core import compiler, typed_passes
+    from numba.core.errors import TypingError
+    from numba.core.registry import cpu_target
+
+    try:
+        typed_passes.type_inference_stage(cpu_target.typing_context, cpu_target.target_context,
+                                          compiler.run_frontend(func), signature.args,
+                                          signature.return_type, {})
+    except TypingError:
+        return False
+    return True
+
+
+def warm_up_sensors() -> None:
+    """Compile, or load, the sensor kernels (the physics' load in ``init_weather``)."""
+    from server.logs import show_table
+    from server.sensors import body_sensor, coach_vision, vision
+
+    vision.warm_up()
+    body_sensor.warm_up()
+    coach_vision.warm_up()
+    show_table.warm_up()
+
+
+def warm_up_all() -> None:
+    """Run every kernel the server calls from Python, on throwaway inputs (``--warm-up``)."""
+    from protocol import params as P
+    from protocol.player_types import generate
+    from server.physics import step as physics
+    from server.sensors import vision
+
+    warm_up_sensors()
+    vision.warm_up_scene()
+    sp = P.server_params({})
+    physics.warm_up(physics.PhysicsParams(sp, generate(P.player_params({}), sp)))
+
+
+def build(out_dir: Path | None = None) -> str:
+    """Compile the kernels into ``server/_kernels_<key>``; return what was built (one line).
+    Must run with ``ROLESOCCER_KERNELS=jit`` and a fresh ``NUMBA_CACHE_DIR``."""
+    from server.physics import compiled
+
+    if compiled.mode() != "jit":
+        raise RuntimeError("the build needs ROLESOCCER_KERNELS=jit")
+    out_dir = out_dir or _SERVER
+    warm_up_all()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # numba.pycc's pending deprecation
+        from numba.pycc import CC
+    key = compiled.source_key()
+    name = compiled.MODULE_PREFIX + key
+    cc = CC(name)
+    exports: dict[str, list] = {}
+    left: list[str] = []
+    for func, _options, dispatcher in compiled.kernels():
+        sigs = list(getattr(dispatcher, "signatures", ()))
+        label = f"{func.__module__}.{func.__name__}"
+        if len(sigs) != 1:
+            if len(sigs) > 1:
+                left.append(f"{label} ({len(sigs)} signatures)")
+            continue
+        full = dispatcher.overloads[sigs[0]].signature
+        specs = [arg_spec(t) for t in full.args]
+        if any(s is None for s in specs):
+            left.append(f"{label} (argument types {full.args})")
+            continue
+        if not _types_alone(func, full):
+            left.append(f"{label} (numba.pycc cannot type it on its own)")
+            continue
+        export = compiled.export_name(func)
+        cc.export(export, full)(func)
+        exports[export] = specs
+    t0 = time.perf_counter()
+    with tempfile.TemporaryDirectory(prefix="rolesoccer-kernels-") as tmp:
+        cc.output_dir = tmp
+        cc.verbose = False
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            cc.compile()
+        built = [f for f in os.listdir(tmp) if f.startswith(name + ".") and f.endswith(".so")]
+        if len(built) != 1:
+            raise RuntimeError(f"numba.pycc left {sorted(os.listdir(tmp))}")
+        (Path(tmp) / (name + ".json")).write_text(json.dumps({"key": key, "exports": exports}))
+        for old in os.listdir(out_dir):
+            if old.startswith(compiled.MODULE_PREFIX):
+                (out_dir / old).unlink(missing_ok=True)
+        # the module first, then the file that makes it usable (see compiled._load_built)
+        os.replace(Path(tmp) / built[0], out_dir / built[0])
+        os.replace(Path(tmp) / (name + ".json"), out_dir / (name + ".json"))
+    line = (f"built {len(exports)} kernels ahead of time in {time.perf_counter() - t0:.1f} s "
+            f"(server/{built[0]})")
+    if left:
+        line += "; left to numba's JIT: " + ", ".join(left)
+    return line
+
+
+def ensure_built() -> str:
+    """Build the kernels unless a build for the current sources is there; say which."""
+    from server.physics import compiled
+
+    name = compiled.MODULE_PREFIX + compiled.source_key()
+    present = os.listdir(_SERVER)
+    if name + ".json" in present and any(
+            f.startswith(name + ".") and f.endswith(".so") for f in present):
+        return "the kernels built ahead of time are up to date"
+    return build_in_fresh_process()
+
+
+def build_in_fresh_process(timeout: float = 900.0) -> str:
+    """Run :func:`build` in a process of its own (the JIT, an empty numba cache); return its
+    line, or why nothing was built."""
+    with tempfile.TemporaryDirectory(prefix="rolesoccer-numba-") as cache:
+        env = {**os.environ, "ROLESOCCER_KERNELS": "jit", "NUMBA_CACHE_DIR": cache}
+        env.pop("ROLESOCCER_KERNEL_CHECK", None)
+        try:
+            proc = subprocess.run([sys.executable, "-m", "server.kernel_build"], env=env,
+                                  capture_output=True, text=True, timeout=timeout,
+                                  cwd=str(_SERVER.parent))
+        except (OSError, subprocess.TimeoutExpired) as exc:
+            return f"no kernels built ahead of time ({exc}); the server uses numba's cache"
+    lines = proc.stdout.strip().splitlines()
+    if proc.returncode == 0 and lines:
+        return lines[-1]
+    why = (proc.stderr.strip().splitlines() or ["no output"])[-1][:300]
+    return f"no kernels built ahead of time ({why}); the server uses numba's cache"
+
+
+def main() -> int:
+    if shutil.which(os.environ.get("CC", "cc")) is None and shutil.which("gcc") is None:
+        print("no C compiler (cc or gcc)", file=sys.stderr)
+        return 1
+    if not os.access(_SERVER, os.W_OK):
+        print(f"the server's folder cannot be written ({_SERVER.name})", file=sys.stderr)
+        return 1
+    print(build(), flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
