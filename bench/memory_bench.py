@@ -4,8 +4,10 @@
 (1) idle, 3 s after its ports are bound, (2) after a 300-cycle synch-mode match of 11 v 11
 scripted players (tests/scripted_team.py) with game and text logs on, read while the server
 still runs. Then the breakdown: one fresh interpreter reports its own VmRSS after each step of
-what the server loads (the interpreter, numpy, numba with llvmlite, trio, the server's modules,
-the compiled kernels from numba's cache, one stadium), so each step's figure is what it adds.
+what the server loads (the interpreter, numpy, trio, the server's modules, the kernels built
+ahead of time, one stadium), so each step's figure is what it adds; then the same with numba's
+JIT serving the kernels (numba with llvmlite, the kernels from numba's cache), as a server
+without a build for its sources runs.
 With ``RCSSSERVER=/path/to/rcssserver`` the same two figures of rcssserver are printed beside.
 ``python -m bench.memory_bench`` runs it alone.
 """
@@ -28,7 +30,9 @@ from bench.soak.common import SoakServer, Udp, kill, spawn  # noqa: E402
 MATCH_CYCLES = 300
 _SHOW = re.compile(rb"^\(show (\d+) ")
 
-# Each step runs after the ones before it, in one interpreter; VmRSS is read after each.
+# Each step runs after the ones before it, in one interpreter; VmRSS is read after each. The
+# kernels are the built module's, or (ROLESOCCER_KERNELS=jit) numba's with LLVM, as the server
+# would load them.
 _STEPS = r"""
 import sys, gc
 def rss():
@@ -38,17 +42,19 @@ def rss():
 print("interpreter", rss())
 import numpy
 print("numpy", rss())
-import numba, llvmlite.binding
-print("numba_llvmlite", rss())
+from server.physics import compiled
+if compiled.mode() == "jit":
+    import numba, llvmlite.binding
+    print("numba_llvmlite", rss())
+else:
+    print("the_built_module", rss())
 import trio
 print("trio", rss())
-from protocol import params as P
 import server.cli, server.stadium, server.timer
 print("server_modules", rss())
-from server.physics import step as physics
-server.cli.warm_up()
-physics.warm_up(physics.PhysicsParams(P.server_params({}), server.cli._default_types()))
-print("compiled_kernels", rss())
+from server.kernel_build import warm_up_all
+warm_up_all()
+print("kernels_" + compiled.mode(), rss())
 st = server.cli.build_stadium(["server::port=0", "server::coach_port=0",
                                "server::olcoach_port=0"], use_conf=False)
 gc.collect()
@@ -56,18 +62,22 @@ print("one_stadium", rss())
 """
 
 
-def breakdown() -> dict[str, float]:
+def breakdown(jit: bool = False) -> dict[str, float]:
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    env.pop("ROLESOCCER_KERNELS", None)
+    if jit:
+        env["ROLESOCCER_KERNELS"] = "jit"
     out = subprocess.run([sys.executable, "-c", _STEPS], capture_output=True, text=True,
-                         cwd=ROOT, timeout=300,
-                         env=dict(os.environ, PYTHONPATH=str(ROOT))).stdout.split("\n")
+                         cwd=ROOT, timeout=300, env=env).stdout.split("\n")
     figs: dict[str, float] = {}
     prev = 0
+    tag = "_jit" if jit else ""
     for line in out:
         if line.strip():
             name, kb = line.split()
-            figs[f"rss_added_by_{name}_mb"] = round((int(kb) - prev) / 1024, 1)
+            figs[f"rss{tag}_added_by_{name}_mb"] = round((int(kb) - prev) / 1024, 1)
             prev = int(kb)
-    figs["rss_total_of_the_steps_mb"] = round(prev / 1024, 1)
+    figs[f"rss{tag}_total_of_the_steps_mb"] = round(prev / 1024, 1)
     return figs
 
 
@@ -116,6 +126,7 @@ def run() -> dict[str, object]:
     if rcss:
         figs.update({f"rcssserver_{k}": v for k, v in measure([rcss], None).items()})
     figs.update(breakdown())
+    figs.update(breakdown(jit=True))
     return figs
 
 

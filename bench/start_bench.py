@@ -3,7 +3,8 @@
 A user's first impression of a server is how long it takes to come up, and a learning run
 restarts its server at every checkpoint. The player sends ``(init Bench (version 19))`` every
 20 ms from the moment of launch until it is answered (what a team script that does not wait
-does), then waits for its first ``sense_body``. ``RUNS`` runs each, medians; with
+does), then waits for its first ``sense_body``. ``RUNS`` runs each, medians, with the kernels
+built ahead of time and, beside, with numba's JIT loading them from its cache; with
 ``RCSSSERVER=/path/to/rcssserver`` rcssserver's runs alternate with ours.
 """
 
@@ -28,7 +29,8 @@ from tests.differential.runner import free_udp_ports  # noqa: E402
 RUNS = 5
 
 
-def measure(command: list[str], timeout: float = 60.0) -> float:
+def measure(command: list[str], timeout: float = 60.0, env: dict[str, str] | None = None
+            ) -> float:
     """Seconds from launch to the first sense_body."""
     port, coach, olcoach = free_udp_ports(3)
     workdir = tempfile.mkdtemp(prefix="rolesoccer-bench-")
@@ -40,7 +42,7 @@ def measure(command: list[str], timeout: float = 60.0) -> float:
                              f"server::olcoach_port={olcoach}", "server::game_logging=false",
                              "server::text_logging=false", "server::keepaway_logging=false"],
                             cwd=workdir, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                            stdin=subprocess.DEVNULL)
+                            stdin=subprocess.DEVNULL, env=env)
     try:
         answered = False
         while time.perf_counter() - t0 < timeout:
@@ -65,15 +67,19 @@ def measure(command: list[str], timeout: float = 60.0) -> float:
 
 def run(runs: int = RUNS) -> dict:
     rcss = os.environ.get("RCSSSERVER")
+    jit = {**os.environ, "ROLESOCCER_KERNELS": "jit"}
     measure(ours())  # the first start after an edit may still write caches: not counted
-    a, b = [], []
+    a, b, j = [], [], []
     for _ in range(runs):
         a.append(measure(ours()))
+        j.append(measure(ours(), env=jit))
         if rcss:
             b.append(measure([rcss]))
     out: dict[str, object] = {
         "launch to a v19 player's first sense_body, median s": round(statistics.median(a), 3),
-        "  runs": " ".join(f"{x:.2f}" for x in a)}
+        "  runs": " ".join(f"{x:.2f}" for x in a),
+        "  the same with numba's JIT (no build for the sources), s": round(
+            statistics.median(j), 3)}
     if rcss:
         out["rcssserver: launch to first sense_body, median s"] = round(statistics.median(b), 3)
         out["  rcssserver runs"] = " ".join(f"{x:.2f}" for x in b)
