@@ -115,18 +115,17 @@ def build(out_dir: Path | None = None) -> str:
     left: list[str] = []
     for func, _options, dispatcher in compiled.kernels():
         sigs = list(getattr(dispatcher, "signatures", ()))
-        label = f"{func.__module__}.{func.__name__}"
         if len(sigs) != 1:
             if len(sigs) > 1:
-                left.append(f"{label} ({len(sigs)} signatures)")
+                left.append(func.__name__)
             continue
         full = dispatcher.overloads[sigs[0]].signature
         specs = [arg_spec(t) for t in full.args]
         if any(s is None for s in specs):
-            left.append(f"{label} (argument types {full.args})")
+            left.append(f"{func.__name__} (argument types {full.args})")
             continue
         if not _types_alone(func, full):
-            left.append(f"{label} (numba.pycc cannot type it on its own)")
+            left.append(func.__name__)
             continue
         export = compiled.export_name(func)
         cc.export(export, full)(func)
@@ -151,7 +150,8 @@ def build(out_dir: Path | None = None) -> str:
     line = (f"built {len(exports)} kernels ahead of time in {time.perf_counter() - t0:.1f} s "
             f"(server/{built[0]})")
     if left:
-        line += "; left to numba's JIT: " + ", ".join(left)
+        line += ("; not exported (kernels call them; more than one set of argument types, or "
+                 "not typed on their own): " + ", ".join(left))
     return line
 
 
