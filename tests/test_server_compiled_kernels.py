@@ -86,17 +86,23 @@ def play(cycles: int = 120, seed: int = 11) -> dict[str, str]:
     return {k: v.hexdigest() for k, v in digests.items()}
 
 
+def _python(code: str, env: dict[str, str] | None = None, timeout: float = 300
+            ) -> subprocess.CompletedProcess:
+    """``code`` in a fresh interpreter (its own kernel mode); it must succeed."""
+    out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, env=env, capture_output=True,
+                         text=True, timeout=timeout)
+    assert out.returncode == 0, out.stderr[-2000:]
+    return out
+
+
 def _play_in(env_mode: str | None) -> tuple[dict[str, str], str]:
     env = {k: v for k, v in os.environ.items() if k != "ROLESOCCER_KERNELS"}
     if env_mode:
         env["ROLESOCCER_KERNELS"] = env_mode
-    code = ("import json, sys\nfrom tests.test_server_compiled_kernels import play\n"
-            "from server.physics import compiled\nd = play()\n"
-            "print(json.dumps({'digests': d, 'mode': compiled.mode(), "
-            "'numba': 'numba' in sys.modules}))")
-    out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, env=env, capture_output=True,
-                         text=True, timeout=600)
-    assert out.returncode == 0, out.stderr[-2000:]
+    out = _python("import json, sys\nfrom tests.test_server_compiled_kernels import play\n"
+                  "from server.physics import compiled\nd = play()\n"
+                  "print(json.dumps({'digests': d, 'mode': compiled.mode(), "
+                  "'numba': 'numba' in sys.modules}))", env, timeout=600)
     res = json.loads(out.stdout.strip().splitlines()[-1])
     assert res["numba"] == (res["mode"] == "jit"), res
     return res["digests"], res["mode"]
@@ -113,14 +119,11 @@ def test_built_kernels_give_what_numba_jit_gives() -> None:
 
 @needs_build
 def test_a_server_with_built_kernels_does_not_load_numba() -> None:
-    code = ("import sys\nfrom server.cli import build_stadium\n"
-            "st = build_stadium(['server::port=0', 'server::coach_port=0', "
-            "'server::olcoach_port=0'], use_conf=False)\n"
-            "st.close()\nprint(sorted(m for m in sys.modules if m.split('.')[0] in "
-            "('numba', 'llvmlite')))")
-    out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True,
-                         timeout=120)
-    assert out.returncode == 0, out.stderr[-2000:]
+    out = _python("import sys\nfrom server.cli import build_stadium\n"
+                  "st = build_stadium(['server::port=0', 'server::coach_port=0', "
+                  "'server::olcoach_port=0'], use_conf=False)\n"
+                  "st.close()\nprint(sorted(m for m in sys.modules if m.split('.')[0] in "
+                  "('numba', 'llvmlite')))")
     assert out.stdout.strip().splitlines()[-1] == "[]"
 
 
@@ -154,26 +157,24 @@ def test_a_checked_kernel_refuses_what_it_was_not_built_for() -> None:
 
 def test_every_kernel_module_uses_the_shim() -> None:
     """numba's own njit in a server module would import numba at every start."""
+    own = {"compiled.py", "kernel_build.py"}  # the shim itself, and the build
     offenders = [str(p.relative_to(ROOT)) for p in (ROOT / "server").rglob("*.py")
-                 if "from numba import njit" in p.read_text() or "numba.njit(" in
-                 p.read_text() and p.name != "compiled.py"]
+                 if p.name not in own and ("from numba import" in p.read_text()
+                                           or "numba.njit" in p.read_text())]
     assert offenders == []
 
 
 def test_a_stand_in_hands_every_kernel_to_numba() -> None:
     """A kernel the build left out, called from Python, turns the process over to the JIT and
     gives numba's answer (run where the built module serves)."""
-    code = ("import sys\nfrom server.physics import compiled\n"
-            "from server.sensors import see_numtext, body_sensor\n"
-            "import numpy as np\n"
-            "print(compiled.mode())\n"
-            "buf = np.zeros(32, dtype=np.uint8)\n"
-            "n = see_numtext.write_g(12.5, buf, 0)\n"
-            "print(compiled.mode(), bytes(buf[:n]).decode(), "
-            "type(body_sensor.sense_body_render).__name__)\n")
-    out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True,
-                         timeout=300)
-    assert out.returncode == 0, out.stderr[-2000:]
+    out = _python("from server.physics import compiled\n"
+                  "from server.sensors import see_numtext, body_sensor\n"
+                  "import numpy as np\n"
+                  "print(compiled.mode())\n"
+                  "buf = np.zeros(32, dtype=np.uint8)\n"
+                  "n = see_numtext.write_g(12.5, buf, 0)\n"
+                  "print(compiled.mode(), bytes(buf[:n]).decode(), "
+                  "type(body_sensor.sense_body_render).__name__)\n")
     lines = out.stdout.strip().splitlines()
     if lines[0] == "aot":
         assert "not built ahead of time" in out.stderr
