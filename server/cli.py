@@ -189,12 +189,14 @@ def main(argv: list[str] | None = None) -> int:
             watch = kernel_cache.CompileWatch(lambda m: print(f"rolesoccer-server: {m}"), why)
             from server import kernel_build
 
+            pending = kernel_build.start_build()  # on the other core, while this one warms
             kernel_build.warm_up_all()
             watch.stop()
             said = watch.report(why)
             if said:
                 print(f"rolesoccer-server: {said}")
-            print(f"rolesoccer-server: {kernel_build.ensure_built()}", flush=True)
+            built = pending if isinstance(pending, str) else pending.result()
+            print(f"rolesoccer-server: {built}", flush=True)
             return 0
         if a == "--no-conf":
             use_conf = False

@@ -5,8 +5,8 @@ it, and each call pays numba's dispatcher; the built module imports in milliseco
 straight into the compiled code (:mod:`server.physics.compiled` explains how it is used and
 when it is not).
 
-``python -m server --warm-up`` runs this in a fresh process (``python -m server.kernel_build``)
-with numba's JIT and an empty numba cache of its own: then every kernel the warm-ups reach is
+``python -m server --warm-up`` runs this in a fresh process (``python -m server.kernel_build``,
+beside its own filling of numba's cache) with numba's JIT and an empty numba cache of its own: then every kernel the warm-ups reach is
 compiled in that process, kernels called only by kernels too, and numba knows each one's
 argument types, which the build exports them with. A kernel compiled for more than one set of
 types is left to numba (a built function has one). The module and a file with each export's
@@ -28,8 +28,8 @@ import warnings
 from pathlib import Path
 from typing import Any
 
-__all__ = ["build", "build_in_fresh_process", "ensure_built", "arg_spec", "warm_up_all",
-           "warm_up_sensors"]
+__all__ = ["build", "start_build", "ensure_built", "PendingBuild", "arg_spec",
+           "warm_up_all", "warm_up_sensors"]
 
 _SERVER = Path(__file__).resolve().parent
 
@@ -155,8 +155,56 @@ def build(out_dir: Path | None = None) -> str:
     return line
 
 
-def ensure_built() -> str:
-    """Build the kernels unless a build for the current sources is there; say which."""
+class PendingBuild:
+    """A build running in a process of its own (numba's JIT, an empty numba cache of its own),
+    so that ``--warm-up`` fills numba's cache on the other core meanwhile."""
+
+    def __init__(self) -> None:
+        self._cache = tempfile.mkdtemp(prefix="rolesoccer-numba-")
+        env = {**os.environ, "ROLESOCCER_KERNELS": "jit", "NUMBA_CACHE_DIR": self._cache}
+        env.pop("ROLESOCCER_KERNEL_CHECK", None)
+        self._out = tempfile.TemporaryFile(mode="w+")
+        self._err = tempfile.TemporaryFile(mode="w+")
+        self.proc: subprocess.Popen | None
+        self.why = ""
+        try:
+            self.proc = subprocess.Popen([sys.executable, "-m", "server.kernel_build"], env=env,
+                                         stdout=self._out, stderr=self._err, text=True,
+                                         cwd=str(_SERVER.parent))
+        except OSError as exc:
+            self.proc, self.why = None, str(exc)
+
+    def result(self, timeout: float = 900.0) -> str:
+        """Its line, once it has ended, or why nothing was built."""
+        try:
+            if self.proc is None:
+                return _nothing_built(self.why)
+            try:
+                status = self.proc.wait(timeout)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+                self.proc.wait()
+                return _nothing_built(f"no result within {timeout:.0f} s")
+            self._out.seek(0)
+            self._err.seek(0)
+            lines = self._out.read().strip().splitlines()
+            if status == 0 and lines:
+                return lines[-1]
+            return _nothing_built(
+                (self._err.read().strip().splitlines() or ["no output"])[-1][:300])
+        finally:
+            self._out.close()
+            self._err.close()
+            shutil.rmtree(self._cache, ignore_errors=True)
+
+
+def _nothing_built(why: str) -> str:
+    return f"no kernels built ahead of time ({why}); the server uses numba's cache"
+
+
+def start_build() -> PendingBuild | str:
+    """A build of the kernels, begun, unless one for the current sources is there (then the
+    line that says so)."""
     from server.physics import compiled
 
     name = compiled.MODULE_PREFIX + compiled.source_key()
@@ -164,26 +212,13 @@ def ensure_built() -> str:
     if name + ".json" in present and any(
             f.startswith(name + ".") and f.endswith(".so") for f in present):
         return "the kernels built ahead of time are up to date"
-    return build_in_fresh_process()
+    return PendingBuild()
 
 
-def build_in_fresh_process(timeout: float = 900.0) -> str:
-    """Run :func:`build` in a process of its own (the JIT, an empty numba cache); return its
-    line, or why nothing was built."""
-    with tempfile.TemporaryDirectory(prefix="rolesoccer-numba-") as cache:
-        env = {**os.environ, "ROLESOCCER_KERNELS": "jit", "NUMBA_CACHE_DIR": cache}
-        env.pop("ROLESOCCER_KERNEL_CHECK", None)
-        try:
-            proc = subprocess.run([sys.executable, "-m", "server.kernel_build"], env=env,
-                                  capture_output=True, text=True, timeout=timeout,
-                                  cwd=str(_SERVER.parent))
-        except (OSError, subprocess.TimeoutExpired) as exc:
-            return f"no kernels built ahead of time ({exc}); the server uses numba's cache"
-    lines = proc.stdout.strip().splitlines()
-    if proc.returncode == 0 and lines:
-        return lines[-1]
-    why = (proc.stderr.strip().splitlines() or ["no output"])[-1][:300]
-    return f"no kernels built ahead of time ({why}); the server uses numba's cache"
+def ensure_built() -> str:
+    """Build the kernels unless a build for the current sources is there; say which."""
+    pending = start_build()
+    return pending if isinstance(pending, str) else pending.result()
 
 
 def main() -> int:

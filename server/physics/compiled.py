@@ -35,6 +35,8 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 __all__ = ["njit", "mode", "use_jit", "source_key", "export_name", "kernels", "MODULE_PREFIX"]
 
 _SERVER = Path(__file__).resolve().parent.parent
@@ -71,9 +73,7 @@ def source_key() -> str:
             h.update(str(path.relative_to(root.parent)).encode())
             h.update(b"\0")
             h.update(path.read_bytes())
-    import numpy
-
-    h.update(f"numpy {numpy.__version__}; python {sys.version}".encode())
+    h.update(f"numpy {np.__version__}; python {sys.version}".encode())
     spec = importlib.util.find_spec("numba")
     if spec is None or spec.origin is None:
         h.update(b"no numba")
@@ -194,15 +194,29 @@ def use_jit(why: str) -> None:
 # ------------------------------------------------------------------ checking the arguments
 
 def _checked(built: Callable, name: str, spec: list) -> Callable:
-    """``built`` behind a test of each argument against the types it was built for."""
+    """``built`` behind a test of each argument against the types it was built for.
+
+    An array is tested once per array object: the server passes the same world arrays every
+    cycle, and a test of each of some 40 arguments at every call made a test server's cycle
+    ten times slower. An ndarray's type, dtype and shape stay what they were (the server
+    never reassigns them), so the same object passes again; a plain Python float, int or
+    bool where one is wanted passes at once."""
+    n = len(spec)
+    seen: list[Any] = [None] * n
+    plain = [{"float": float, "int": int, "bool": bool}.get(w[0]) for w in spec]
 
     def call(*args: Any) -> Any:
-        if len(args) != len(spec):
-            raise TypeError(f"{name}: {len(args)} arguments, built for {len(spec)}")
-        for i, (arg, want) in enumerate(zip(args, spec, strict=True)):
-            bad = _mismatch(arg, want)
+        if len(args) != n:
+            raise TypeError(f"{name}: {len(args)} arguments, built for {n}")
+        for i in range(n):
+            arg = args[i]
+            if arg is seen[i] or type(arg) is plain[i]:
+                continue
+            bad = _mismatch(arg, spec[i])
             if bad:
-                raise TypeError(f"{name}: argument {i} is {bad}, built for {want}")
+                raise TypeError(f"{name}: argument {i} is {bad}, built for {spec[i]}")
+            if spec[i][0] == "array":
+                seen[i] = arg
         return built(*args)
 
     call.__name__ = name
@@ -210,8 +224,6 @@ def _checked(built: Callable, name: str, spec: list) -> Callable:
 
 
 def _mismatch(arg: Any, want: list) -> str | None:
-    import numpy as np
-
     kind = want[0]
     if kind == "array":
         _, dtype, ndim, layout, mutable = want
