@@ -89,6 +89,12 @@ class ScriptTrainer(Agent):
         if self.started_at is None:
             if self.thinks < 3:  # let every client's handshake settle
                 return []
+            if self.thinks < 5:
+                # The scene is placed twice: once for the players to see it (what each did
+                # before it depended on how many pre-kick-off cycles its connection happened to
+                # take: a goalie still turning to where it stood missed the ball in one run of
+                # four), and again, exactly as set, as play starts.
+                return [*self.setup] if self.thinks == 3 else []
             self.started_at = self.seen[-1].time if self.seen else 0
             return [*self.setup, "(change_mode play_on)"]
         if self.seen and (self.seen[-1].time - self.started_at >= self.cycles

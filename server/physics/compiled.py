@@ -177,6 +177,7 @@ def use_jit(why: str) -> None:
     import numba
 
     swap: dict[int, Any] = {}
+    old = [kernel.obj for kernel in _KERNELS]  # alive until the end: ids stay theirs
     for kernel in _KERNELS:
         dispatcher = numba.njit(**kernel.options)(kernel.func)
         swap[id(kernel.obj)] = dispatcher
@@ -189,6 +190,7 @@ def use_jit(why: str) -> None:
         for attr, value in list(names.items()):
             if id(value) in swap and not isinstance(value, type):
                 names[attr] = swap[id(value)]
+    del old
 
 
 # ------------------------------------------------------------------ checking the arguments
