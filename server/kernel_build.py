@@ -28,7 +28,7 @@ import warnings
 from pathlib import Path
 from typing import Any
 
-__all__ = ["build", "start_build", "ensure_built", "PendingBuild", "arg_spec",
+__all__ = ["build", "start_build", "PendingBuild", "arg_spec",
            "warm_up_all", "warm_up_sensors"]
 
 _SERVER = Path(__file__).resolve().parent
@@ -96,14 +96,14 @@ def warm_up_all() -> None:
     physics.warm_up(physics.PhysicsParams(sp, generate(P.player_params({}), sp)))
 
 
-def build(out_dir: Path | None = None) -> str:
+def build() -> str:
     """Compile the kernels into ``server/_kernels_<key>``; return what was built (one line).
     Must run with ``ROLESOCCER_KERNELS=jit`` and a fresh ``NUMBA_CACHE_DIR``."""
     from server.physics import compiled
 
     if compiled.mode() != "jit":
         raise RuntimeError("the build needs ROLESOCCER_KERNELS=jit")
-    out_dir = out_dir or _SERVER
+    out_dir = _SERVER
     warm_up_all()
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # numba.pycc's pending deprecation
@@ -213,12 +213,6 @@ def start_build() -> PendingBuild | str:
             f.startswith(name + ".") and f.endswith(".so") for f in present):
         return "the kernels built ahead of time are up to date"
     return PendingBuild()
-
-
-def ensure_built() -> str:
-    """Build the kernels unless a build for the current sources is there; say which."""
-    pending = start_build()
-    return pending if isinstance(pending, str) else pending.result()
 
 
 def main() -> int:

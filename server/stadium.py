@@ -162,13 +162,8 @@ class Stadium(Admission, PlayerCommands):
 
     # ------------------------------------------------------------------ sending
     def send(self, client: Client, text: str) -> None:
-        """``datagram`` and ``Client.wire`` written out: a synch cycle sends a few datagrams per
-        player, and these two calls were a third of the send path's time (cProfile, 6 players)."""
         if client.connected:
-            data = text.encode("latin-1", errors="replace") + b"\0"
-            if client.compression >= 0:
-                data = client.wire(data)
-            self.poller.send(client.sock, data, client.addr)
+            self.poller.send(client.sock, client.wire(datagram(text)), client.addr)
 
     def send_raw(self, sock: Any, text: str, addr: Addr) -> None:
         self.poller.send(sock, datagram(text), addr)
@@ -192,14 +187,10 @@ class Stadium(Admission, PlayerCommands):
         return handle
 
     def _client_message(self, client: Client, data: bytes) -> None:
-        if client.compression >= 0:
-            data = client.unwire(data)
+        data = client.unwire(data)
         if not data:
             return
-        if data.find(b"\0") == len(data) - 1:  # _decode's usual case, written out
-            text, terminated = data[:-1].decode("latin-1"), True
-        else:
-            text, terminated = _decode(data)
+        text, terminated = _decode(data)
         if not terminated and isinstance(client, MonitorClient):
             if client.version < 0 or client.version >= 2.0:  # Monitor::parseMsg: on its board
                 self.monitor_hub.send_msg(client, 1, "(warning message_not_null_terminated)")

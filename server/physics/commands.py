@@ -39,8 +39,6 @@ LEG_NONE = 0
 LEG_DASH = 1
 LEG_BIPED = 2
 LEG_OTHER = 3
-# the body commands that also occupy both legs (Leg::dash / Leg::turn / ... in rcssserver)
-_LEGGED = (DASH, TURN, MOVE, TACKLE)
 
 # pointto / attentionto markers
 POINT_NONE = -1
@@ -100,16 +98,9 @@ class Commands:
         self.arg1[slot] = a1
         self.arg2[slot] = a2
         self.foul[slot] = foul
-        if kind in _LEGGED:
-            # _leg for both legs, written out (a dash or turn every cycle for every player)
-            leg_kind = self.leg_kind
-            lk = LEG_DASH if kind == DASH else LEG_OTHER
+        if kind in (DASH, TURN, MOVE, TACKLE):
             for leg in (0, 1):
-                if leg_kind[leg, slot] == LEG_NONE:
-                    leg_kind[leg, slot] = lk
-                    if lk == LEG_DASH:
-                        self.leg_power[leg, slot] = a1
-                        self.leg_dir[leg, slot] = a2
+                self._leg(slot, leg, LEG_DASH if kind == DASH else LEG_OTHER, a1, a2)
         return True
 
     def _leg(self, slot: int, leg: int, kind: int, power: float, direction: float) -> bool:
