@@ -11,7 +11,7 @@ survive whatever a real server sends.
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 from protocol.sexp import Quoted, SexpError, atom, parse, parse_many
 
@@ -65,21 +65,77 @@ class See:
     objects: list[SeenObject]
 
 
-@dataclass(slots=True)
 class SenseBody:
-    """The fields of ``sense_body`` by name; ``raw`` keeps every sub-expression for the rest."""
+    """The fields of ``sense_body`` by name; ``raw`` keeps every sub-expression for the rest.
 
-    time: int
-    view_quality: str = "high"
-    view_width: str = "normal"
-    stamina: float = 0.0
-    effort: float = 1.0
-    speed: float = 0.0
-    speed_dir: float = 0.0
-    head_angle: float = 0.0
-    counts: dict[str, int] = field(default_factory=dict)
-    collision: list[str] = field(default_factory=list)
-    raw: dict[str, list] = field(default_factory=dict)
+    ``counts`` and ``raw`` are built when first asked for: the fast reader keeps the message
+    text for them and reads it again then, by the path that would have built them at once.
+    Why: no agent here reads them, and copying twenty argument lists into them every cycle
+    was a third of the reader's time. Equality and ``repr`` are a dataclass's over the eleven
+    fields, in this order.
+    """
+
+    __slots__ = ("time", "view_quality", "view_width", "stamina", "effort", "speed",
+                 "speed_dir", "head_angle", "_counts", "collision", "_raw", "_text")
+    FIELDS = ("time", "view_quality", "view_width", "stamina", "effort", "speed", "speed_dir",
+              "head_angle", "counts", "collision", "raw")
+
+    def __init__(self, time: int, view_quality: str = "high", view_width: str = "normal",
+                 stamina: float = 0.0, effort: float = 1.0, speed: float = 0.0,
+                 speed_dir: float = 0.0, head_angle: float = 0.0,
+                 counts: dict[str, int] | None = None, collision: list[str] | None = None,
+                 raw: dict[str, list] | None = None) -> None:
+        self.time = time
+        self.view_quality = view_quality
+        self.view_width = view_width
+        self.stamina = stamina
+        self.effort = effort
+        self.speed = speed
+        self.speed_dir = speed_dir
+        self.head_angle = head_angle
+        self._counts = {} if counts is None else counts
+        self.collision = [] if collision is None else collision
+        self._raw = {} if raw is None else raw
+        self._text: str | None = None
+
+    def _fill(self) -> None:
+        text, self._text = self._text, None
+        rec = _regex_sense_body(text)  # type: ignore[arg-type]
+        self._counts, self._raw = rec[1].counts, rec[1].raw  # type: ignore[index,union-attr]
+
+    @property
+    def counts(self) -> dict[str, int]:
+        if self._text is not None:
+            self._fill()
+        return self._counts
+
+    @counts.setter
+    def counts(self, value: dict[str, int]) -> None:
+        if self._text is not None:
+            self._fill()
+        self._counts = value
+
+    @property
+    def raw(self) -> dict[str, list]:
+        if self._text is not None:
+            self._fill()
+        return self._raw
+
+    @raw.setter
+    def raw(self, value: dict[str, list]) -> None:
+        if self._text is not None:
+            self._fill()
+        self._raw = value
+
+    def __eq__(self, other: object) -> bool:
+        if other.__class__ is not self.__class__:
+            return NotImplemented
+        return all(getattr(self, f) == getattr(other, f) for f in self.FIELDS)
+
+    __hash__ = None  # type: ignore[assignment]  # mutable, as the dataclass was
+
+    def __repr__(self) -> str:
+        return "SenseBody(" + ", ".join(f"{f}={getattr(self, f)!r}" for f in self.FIELDS) + ")"
 
 
 @dataclass(slots=True)
@@ -340,14 +396,19 @@ def _values(vals_text: str) -> list[float | None]:
 def _fast_see(text: str) -> tuple[str, object] | None:
     """A see object misses the group cache most of the time (a moving player reads new
     distances every cycle), so objects are cut further: the name (a flag, mostly) and each
-    value token are remembered by their text, and the values are then what ``_seen`` does."""
-    m = _SEE_RE.fullmatch(text)
-    if m is None:
-        return None
+    value token are remembered by their text, and the values are then what ``_seen`` does.
+    The message is cut into its objects by :func:`_see_objects` (``_SEE_RE`` and ``_OBJ_RE``
+    where that cannot decide)."""
+    cut = _see_objects(text, "(see ")
+    if cut is None:
+        m = _SEE_RE.fullmatch(text)
+        if m is None:
+            return None
+        cut = m.group(1), _OBJ_RE.findall(m.group(2))
     names, get = _NAMES, _NUMS.get
     objs: list[SeenObject] = []
     append = objs.append
-    for name_text, vals_text in _OBJ_RE.findall(m.group(2)):
+    for name_text, vals_text in cut[1]:
         name = names.get(name_text)
         if name is None:
             name = _new_name(name_text)
@@ -367,7 +428,50 @@ def _fast_see(text: str) -> tuple[str, object] | None:
             append(SeenObject(name, vals[0], vals[1], vals[2], vals[3]))  # type: ignore[arg-type]
         else:
             append(SeenObject(name, *vals[:6]))  # type: ignore[arg-type]
-    return "see", See(int(atom(m.group(1))), objs)
+    return "see", See(int(atom(cut[0])), objs)
+
+
+_CONTROL_WS = ("\t", "\n", "\r", "\x0b", "\x0c")
+
+
+def _see_objects(text: str, head: str) -> tuple[str, list[tuple[str, str]]] | None:
+    """A see's (``head`` ``"(see "``) or see_global's time and objects as (name text,
+    values text) pairs, cut at ``") (("`` by ``str.split``; None where the regular expressions
+    must decide (no object, a quoted paren, other whitespace than single spaces among the
+    values, a cut that does not give objects).
+
+    Why: the two patterns, with their nested possessive repetitions, took a third of a see's
+    reading. A piece is taken only as ``name) values``: no paren in the name (quotes are
+    allowed, with no paren inside them), and values that are atoms each after one space.
+    Joined back, such objects are exactly the message ``_SEE_RE`` matches, and exactly the
+    pairs ``_OBJ_RE`` finds in it.
+    """
+    start = len(head)
+    i = text.find(" ((", start)
+    t = text[start:i]
+    if (i < 0 or not text.startswith(head) or not text.endswith("))")
+            or not (t.isdigit() and t.isascii())):
+        return None
+    for c in _CONTROL_WS:
+        if c in text:
+            return None
+    if '"' in text:
+        quoted = text.split('"')
+        if len(quoted) % 2 == 0:  # an odd number of quotes
+            return None
+        for q in quoted[1::2]:
+            if "(" in q or ")" in q:
+                return None
+    out: list[tuple[str, str]] = []
+    for p in text[i + 3:-2].split(") (("):
+        j = p.find(")")
+        name_text, vals_text = p[:j], p[j + 1:]
+        if (j < 0 or "(" in name_text or "(" in vals_text or ")" in vals_text
+                or '"' in vals_text or "  " in vals_text or vals_text.endswith(" ")
+                or (vals_text and vals_text[0] != " ")):
+            return None
+        out.append((name_text, vals_text))
+    return t, out
 
 
 def _new_name(name_text: str) -> tuple:
@@ -394,13 +498,16 @@ def _fast_see_global(text: str) -> tuple[str, object] | None:
     """The ball and the moving players read new values every cycle, so a message of the see's
     shape (every object a name and atoms) is read like a see (:func:`_values`, the non-numbers
     left out as ``_see_global`` does)."""
-    m = _SEE_GLOBAL_OBJ_RE.fullmatch(text)
-    if m is None:
-        return None
+    cut = _see_objects(text, "(see_global ")
+    if cut is None:
+        m = _SEE_GLOBAL_OBJ_RE.fullmatch(text)
+        if m is None:
+            return None
+        cut = m.group(1), _OBJ_RE.findall(m.group(2))
     names = _NAMES
     ball = None
     players: list[GlobalObject] = []
-    for name_text, vals_text in _OBJ_RE.findall(m.group(2)):
+    for name_text, vals_text in cut[1]:
         name = names.get(name_text)
         if name is None:
             name = _new_name(name_text)
@@ -416,19 +523,83 @@ def _fast_see_global(text: str) -> tuple[str, object] | None:
             ball = GlobalObject(name, *vals[:6])  # type: ignore[arg-type]
         elif kind == "p":
             players.append(GlobalObject(name, *vals[:6]))  # type: ignore[arg-type]
-    return "see_global", SeeGlobal(int(atom(m.group(1))), ball, players)
+    return "see_global", SeeGlobal(int(atom(cut[0])), ball, players)
 
 
 def _fast_sense_body(text: str) -> tuple[str, object] | None:
-    """Each group is looked up by its text with what it sets already worked out
-    (:func:`_field_action`), so a cycle's sense_body is one pass that copies the arguments
-    for ``raw`` and sets the fields; the same record as the generic path."""
+    """The message cut at its ``") ("`` by ``str.split`` and each group looked up by its text
+    with what it sets already worked out (:func:`_field_action`): one pass that sets the
+    fields; ``counts`` and ``raw`` wait until asked for (see :class:`SenseBody`). Anything the
+    cut cannot take as groups for certain goes to :func:`_regex_sense_body`.
+
+    Why the cut is safe: a piece is taken as a group only when it is one for certain (a text
+    already in the group cache, where only groups get; a piece with no paren; a nested group
+    that ``_GROUP_RE`` matches alone), and with no quote in the message, such groups joined by
+    single spaces after the time are exactly the message ``_SENSE_BODY_RE`` matches, and
+    exactly the groups ``_GROUP_RE`` finds in it: so the record is the one that path builds.
+    Matching and cutting with the two patterns was half of the reader's time.
+    """
+    i = text.find(" (", 12)
+    t = text[12:i]
+    if (i < 0 or not text.startswith("(sense_body ") or not text.endswith("))") or '"' in text
+            or not (t.isdigit() and t.isascii())):
+        return _regex_sense_body(text)
+    cache = _SUBS
+    get = cache.get
+    sb = SenseBody(int(atom(t)))
+    nest: list[str] | None = None  # the pieces of a nested group, until the one that closes it
+    for p in text[i + 2:-2].split(") ("):
+        if nest is not None:
+            nest.append(p)
+            if not p.endswith(")"):
+                continue
+            g = "(" + ") (".join(nest) + ")"
+            nest = None
+            entry = get(g, cache)
+            if entry is cache:
+                if _GROUP_RE.fullmatch(g) is None:
+                    return _regex_sense_body(text)
+                entry = _sense_group(g)
+                _remember(cache, g, entry)
+        else:
+            g = "(" + p + ")"
+            entry = get(g, cache)
+            if entry is cache:
+                if "(" in p or ")" in p:
+                    if not p.endswith(")"):
+                        nest = [p]
+                        continue
+                    if _GROUP_RE.fullmatch(g) is None:
+                        return _regex_sense_body(text)
+                entry = _sense_group(g)
+                _remember(cache, g, entry)
+        if entry is None:
+            continue
+        action = entry[3]  # type: ignore[index]
+        if action is None or action == _COUNT:
+            continue
+        if action == _STAMINA:
+            sb.stamina, sb.effort = entry[4]  # type: ignore[index,misc]
+        elif action == _SPEED:
+            sb.speed, sb.speed_dir = entry[4]  # type: ignore[index,misc]
+        else:
+            _apply(sb, entry[0], action, entry[4])  # type: ignore[index]
+    if nest is not None:
+        return _regex_sense_body(text)
+    sb._text = text
+    return "sense_body", sb
+
+
+def _regex_sense_body(text: str) -> tuple[str, object] | None:
+    """The message matched by ``_SENSE_BODY_RE``, its groups found by ``_GROUP_RE``, each
+    looked up by its text (:func:`_field_action`), every field set at once; None when it is
+    not of that shape (the generic path reads it)."""
     m = _SENSE_BODY_RE.fullmatch(text)
     if m is None:
         return None
     cache = _SUBS
     sb = SenseBody(int(atom(m.group(1))))
-    raw, counts = sb.raw, sb.counts
+    raw, counts = sb._raw, sb._counts
     for g in _GROUP_RE.findall(m.group(2)):
         entry = cache.get(g, cache)
         if entry is cache:

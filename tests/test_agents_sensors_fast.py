@@ -11,6 +11,8 @@ from __future__ import annotations
 import dataclasses
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from agents import sensors
 from protocol.sexp import SexpError, parse_many
@@ -48,9 +50,12 @@ def _generic(text: str) -> list:
         return [("malformed", text)]
     out = []
     for e in exprs:
-        reader = sensors._READERS.get(e[0]) if e and isinstance(e[0], str) else None
+        if not e or not isinstance(e[0], str):
+            out.append(("malformed", e))
+            continue
+        reader = sensors._READERS.get(e[0])
         try:
-            out.append((e[0], reader(e)) if reader else (e[0] if e else "malformed", e))
+            out.append((e[0], reader(e)) if reader else (e[0], e))
         except (IndexError, TypeError, ValueError):
             out.append(("malformed", e))
     return out
@@ -58,6 +63,8 @@ def _generic(text: str) -> list:
 
 def _key(records: list) -> str:
     def show(v: object) -> object:
+        if isinstance(v, sensors.SenseBody):  # counts and raw are properties (built lazily)
+            return ("SenseBody", [show(getattr(v, f)) for f in sensors.SenseBody.FIELDS])
         if dataclasses.is_dataclass(v):
             return (type(v).__name__, [show(getattr(v, f.name)) for f in dataclasses.fields(v)])
         if isinstance(v, list | tuple):
@@ -94,3 +101,48 @@ def test_records_are_fresh_objects() -> None:
     a, b = sensors.parse_datagram(text)[0][1], sensors.parse_datagram(text)[0][1]
     assert a.raw == b.raw and a.raw["arm"] is not b.raw["arm"]
     assert a.raw["arm"][0] is not b.raw["arm"][0]
+
+
+def _cut_by_patterns(text: str, pattern: object) -> tuple | None:
+    m = pattern.fullmatch(text)  # type: ignore[attr-defined]
+    return None if m is None else (m.group(1), sensors._OBJ_RE.findall(m.group(2)))
+
+
+def _check_cuts(text: str) -> None:
+    """Where a cutter by ``str.split`` decides, it decides as the regular expressions do."""
+    for head, pattern in (("(see ", sensors._SEE_RE), ("(see_global ", sensors._SEE_GLOBAL_OBJ_RE)):
+        cut = sensors._see_objects(text, head)
+        if cut is not None:
+            assert cut == _cut_by_patterns(text, pattern), text
+    rec = sensors._fast_sense_body(text) if text.startswith("(sens") else None
+    if rec is not None and rec[1]._text is not None:  # taken by the cut, not the patterns
+        assert sensors._SENSE_BODY_RE.fullmatch(text) is not None, text
+        assert _key([rec]) == _key([sensors._regex_sense_body(text)]), text
+
+
+@pytest.mark.parametrize("text", MESSAGES)
+def test_cuts_agree_with_the_patterns(text: str) -> None:
+    for t in [text, *_mutations(text)]:
+        _check_cuts(t)
+
+
+def test_cuts_taken_for_server_shapes() -> None:
+    assert sensors._see_objects(MESSAGES[0], "(see ") is not None
+    assert sensors._see_objects(MESSAGES[4], "(see_global ") is not None
+    rec = sensors._fast_sense_body(MESSAGES[2])
+    assert rec is not None and rec[1]._text is not None
+    assert rec[1].counts["dash"] == 28 and rec[1]._text is None  # built when asked for
+
+
+_PIECES = ["(", ")", " ", "((", "))", ") ((", ") (", '"', '"a(b"', "f", "c", "1", "-0", "2.5",
+           "x", "\t", "  ", "p", '"T"', "goalie", "see ", "sense_body ", "see_global ", "arm",
+           "(a 1)", "((f c) 1 2)", "(b (c 1) (d 2))", "e1", "."]
+
+
+@given(st.lists(st.sampled_from(_PIECES), max_size=24),
+       st.sampled_from(["(see 3 ", "(see_global 3 ", "(sense_body 3 ", "(see ", "(sense_body "]))
+@settings(max_examples=600, deadline=None)
+def test_cuts_agree_on_generated_texts(tail: list[str], head: str) -> None:
+    text = head + "".join(tail)
+    _check_cuts(text)
+    assert _key(sensors.parse_datagram(text)) == _key(_generic(text)), text
