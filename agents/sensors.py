@@ -507,13 +507,16 @@ def _fast_see_global(text: str) -> tuple[str, object] | None:
     names = _NAMES
     ball = None
     players: list[GlobalObject] = []
+    # one match for every object's values at once: the concatenation is all numbers of the
+    # server's forms exactly when each object's values are (each starts with its space)
+    numbers = _ALL_NUMS_RE.fullmatch("".join([v for _, v in cut[1]])) is not None
     for name_text, vals_text in cut[1]:
         name = names.get(name_text)
         if name is None:
             name = _new_name(name_text)
         if not name:
             return None  # the generic path's IndexError: an empty name is malformed
-        vals = _values(vals_text)
+        vals = [*map(float, vals_text.split(" ")[1:])] if numbers else _values(vals_text)
         if None in vals:
             vals = [v for v in vals if v is not None]
         if len(vals) < 2:

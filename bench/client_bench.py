@@ -198,6 +198,8 @@ def main(argv: list[str] | None = None) -> int:
     else:
         result = run(a.episodes, a.rounds)
     print(json.dumps(result, indent=2))
+    if "sends_differing_from_the_run" in result:  # run()'s flat summary
+        return 1 if result["sends_differing_from_the_run"] else 0
     return 1 if any(r["sends_differing"] for r in result.values()) else 0
 
 
