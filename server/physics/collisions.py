@@ -427,16 +427,23 @@ def inc_players(world: World, params: PhysicsParams, rng: np.random.Generator) -
     if _noise_wind_move(world.active, world.ptype, world.pos, world.vel, world.accel, maxrnd,
                         u_r, u_a, u_w, bool(n_noise), wr, float(wind[0]), float(wind[1]), wind_k,
                         params.t_player_size, params.t_player_decay, gw, near):
-        for s in np.flatnonzero(near):
-            t = world.ptype[s]
-            p, v, hit = move_with_posts(world.pos[s], world.vel[s], float(params.t_player_size[t]),
-                                        gw, rng)
-            world.pos[s] = p
-            world.vel[s] = v * params.t_player_decay[t]
-            world.accel[s] = 0.0
-            if hit:
-                world.collide_post[s] = True
-                world.state[s] |= POST_COLLIDE
+        post_players(world, params, rng)
+
+
+def post_players(world: World, params: PhysicsParams, rng: np.random.Generator) -> None:
+    """The end of ``MPObject::_inc`` for the players the compiled move flagged in
+    ``params.scratch_near``: the exact goal-post code, in Python (rare)."""
+    gw = params.consts("move", _move_consts)[0]
+    for s in np.flatnonzero(params.scratch_near):
+        t = world.ptype[s]
+        p, v, hit = move_with_posts(world.pos[s], world.vel[s], float(params.t_player_size[t]),
+                                    gw, rng)
+        world.pos[s] = p
+        world.vel[s] = v * params.t_player_decay[t]
+        world.accel[s] = 0.0
+        if hit:
+            world.collide_post[s] = True
+            world.state[s] |= POST_COLLIDE
 
 
 def _accelerate_consts(sp: Any) -> tuple:

@@ -37,6 +37,7 @@ class PhysicsParams:
         # per-step scratch arrays of the compiled physics passes (reused, never read across steps)
         self.scratch_maxrnd = np.zeros(NUM_SLOTS)
         self.scratch_near = np.zeros(NUM_SLOTS, dtype=bool)
+        self.scratch_u = np.zeros(4 * NUM_SLOTS)  # the step's uniform draws (cycle.py)
         self.scratch_omega = np.zeros(NUM_SLOTS)
         self.scratch_rand = np.zeros(NUM_SLOTS)
         self.scratch_kind = np.zeros(NUM_SLOTS, dtype=np.int64)

@@ -47,12 +47,23 @@ from typing import Any
 import numpy as np
 
 from server.physics import commands as C
-from server.physics.collisions import collisions, inc_ball, inc_players
+from server.physics.collisions import (
+    _accelerate_consts,
+    _move_consts,
+    collisions,
+    inc_ball,
+    inc_players,
+    post_players,
+)
 from server.physics.compiled import njit
+from server.physics.cycle import countdowns as _countdowns
+from server.physics.cycle import end_step, move_players
+from server.physics.cycle import reset_state as _reset_state
+from server.physics.draws import state_view
 from server.physics.kick import _notify, goalie_catch, kick, tackle
 from server.physics.modes import MOVE_MODES, STOPPED_MOVING_MODES
 from server.physics.params_view import PhysicsParams, ensure_params, team_noise
-from server.physics.stamina import apply_dash, update_stamina
+from server.physics.stamina import _dash_consts, _stamina_consts, apply_dash, update_stamina
 from server.physics.vecmath import (
     DEG2RAD,
     RAD2DEG,
@@ -63,19 +74,9 @@ from server.physics.vecmath import (
     normalize_rad,
 )
 from server.physics.world import (
-    DISCARD,
-    FOUL_CHARGED,
-    GOALIE,
-    KICK,
-    KICK_FAULT,
     NUM_SLOTS,
-    RED_CARD,
     SIDE_SIGN,
-    STAND,
-    TACKLE,
-    TACKLE_FAULT,
     VIEW_HIGH,
-    YELLOW_CARD,
     World,
     enable_player,
     recover_player,
@@ -329,15 +330,37 @@ def step(world: World, commands: C.Commands | None, rng: np.random.Generator,
         world.events = []
         apply_commands(world, commands, rng, params, referee)
 
-    # Stadium::step: dashes, countdowns, arm age
-    apply_dash(world, params, commands.leg_kind, commands.leg_power, commands.leg_dir, rng)
-    _countdowns(world.kick_cycles, world.dash_cycles, world.tackle_cycles, world.foul_cycles,
-                world.arm_timer)
-
+    # Stadium::step: dashes, countdowns, arm age (then, when the objects move, the players'
+    # move: in one compiled call with the draws when the Generator is numpy's PCG64)
     pm = world.play_mode
     if move_objects is not None:
+        moving = bool(move_objects)
+    else:
+        moving = pm != "before_kick_off" and pm != "time_over"
+    st = state_view(rng)
+    moved: bool | None = None  # the players moved already (True: some wait for the posts)
+    if st is None:
+        apply_dash(world, params, commands.leg_kind, commands.leg_power, commands.leg_dir, rng)
+        _countdowns(world.kick_cycles, world.dash_cycles, world.tackle_cycles,
+                    world.foul_cycles, world.arm_timer)
+    else:
+        wind = world.wind_vector
+        goal_width, wind_k = params.consts("move", _move_consts)
+        _, moved = move_players(
+            st, moving, world.active, world.kick_cycles, world.tackle_cycles, world.foul_cycles,
+            commands.leg_kind, commands.leg_power, commands.leg_dir, world.body, world.body_next,
+            world.neck, world.neck_next, world.ptype, world.pos, world.vel, world.accel,
+            world.stamina, world.effort, world.consumed_stamina, world.dash_count,
+            world.dash_cycles, world.arm_timer, params.t_extra_stamina, params.t_dash_power_rate,
+            params.t_player_size, params.t_player_speed_max, params.t_player_decay,
+            params.consts("dash", _dash_consts), params.consts("accelerate", _accelerate_consts),
+            pm not in ("before_kick_off", "time_over"), float(world.wind_rand), float(wind[0]),
+            float(wind[1]), wind_k, goal_width, params.scratch_omega, params.scratch_rand,
+            params.scratch_maxrnd, params.scratch_near, params.scratch_u)
+
+    if move_objects is not None:
         if move_objects:
-            _move_objects(world, params, rng, referee)
+            _move_objects(world, params, rng, referee, moved)
         elif pm == "before_kick_off":
             _turn_objects(world)
     elif pm == "before_kick_off":
@@ -346,59 +369,31 @@ def step(world: World, commands: C.Commands | None, rng: np.random.Generator,
         _notify(referee, "analyse", world)
     elif pm in STOPPED_MOVING_MODES:
         world.ball_catcher = -1
-        _move_objects(world, params, rng, referee)
+        _move_objects(world, params, rng, referee, moved)
         world.stoppage_time += 1
         _notify(referee, "analyse", world)
         if world.play_mode != pm:
             world.time += 1
             world.stoppage_time = 0
     elif pm != "time_over":
-        _move_objects(world, params, rng, referee)
+        _move_objects(world, params, rng, referee, moved)
         world.time += 1
         world.stoppage_time = 0
         _notify(referee, "analyse", world)
     else:
         world.stoppage_time += 1
 
-    update_stamina(world, params)
-
-    _reset_state(world.state, world.shown_state, world.kick_cycles, world.tackle_cycles,
-                 world.foul_cycles)
-
-
-@njit(cache=True)
-def _countdowns(kick_cycles, dash_cycles, tackle_cycles, foul_cycles, arm_timer):  # pragma: no cover
-    """``Player::resetCommandFlags`` countdowns (kick and dash run down to -1, tackle and foul
-    to 0) and ``Arm::incTime``, for every slot."""
-    for s in range(kick_cycles.shape[0]):
-        if kick_cycles[s] >= 0:
-            kick_cycles[s] -= 1
-        if dash_cycles[s] >= 0:
-            dash_cycles[s] -= 1
-        if tackle_cycles[s] > 0:
-            tackle_cycles[s] -= 1
-        if foul_cycles[s] > 0:
-            foul_cycles[s] -= 1
-        arm_timer[s] += 1
-
-
-_KEEP = STAND | GOALIE | DISCARD | YELLOW_CARD | RED_CARD
-
-
-@njit(cache=True)
-def _reset_state(state, shown_state, kick_cycles, tackle_cycles, foul_cycles):  # pragma: no cover
-    """``Player::resetState``: the step's state bits are kept for the monitor (shown_state), then
-    the transient ones are cleared unless their action still runs."""
-    for s in range(state.shape[0]):
-        shown_state[s] = state[s]
-        keep = np.int64(_KEEP)  # an int64 for every pipeline (numba.pycc types a bare global as its literal)
-        if kick_cycles[s] > 0:
-            keep |= KICK | KICK_FAULT
-        if tackle_cycles[s] > 0:
-            keep |= TACKLE | TACKLE_FAULT
-        if foul_cycles[s] > 0:
-            keep |= FOUL_CHARGED
-        state[s] &= keep
+    if st is None:
+        update_stamina(world, params)
+        _reset_state(world.state, world.shown_state, world.kick_cycles, world.tackle_cycles,
+                     world.foul_cycles)
+    else:
+        end_step(world.active, world.ptype, world.stamina, world.recovery, world.effort,
+                 world.capacity, world.hear_capacity_teammate, world.hear_capacity_opponent,
+                 world.catch_ban, world.state, world.shown_state, world.kick_cycles,
+                 world.tackle_cycles, world.foul_cycles, params.t_effort_min,
+                 params.t_effort_max, params.t_stamina_inc_max,
+                 params.consts("stamina", _stamina_consts))
 
 
 def _turn_objects(world: World) -> None:
@@ -410,10 +405,15 @@ def _turn_objects(world: World) -> None:
 
 
 def _move_objects(world: World, params: PhysicsParams, rng: np.random.Generator,
-                 referee: Any = None) -> None:
+                 referee: Any = None, moved: bool | None = None) -> None:
     """``Stadium::incMovableObjects``: every enabled player and the ball moves, then
-    collisions, then a caught ball is put in front of its goalie."""
-    inc_players(world, params, rng)
+    collisions, then a caught ball is put in front of its goalie. ``moved``: the players'
+    compiled move ran already (:func:`server.physics.cycle.move_players`), and True leaves
+    the players near a goal post to finish here."""
+    if moved is None:
+        inc_players(world, params, rng)
+    elif moved:
+        post_players(world, params, rng)
     inc_ball(world, params, rng)
 
     collisions(world, params, rng, referee)
