@@ -11,7 +11,8 @@ the Generator itself goes on from where the compiled draws left it; its buffered
 (``integers`` below 2**32) is not touched, as numpy's ``random`` does not touch it either.
 
 :func:`state_view` gives the view, or None for another bit generator (the caller then draws
-through the Generator as before).
+through the Generator as before). The compiled draws do not take the bit generator's lock: a
+stadium and its Generator live in one thread.
 """
 
 from __future__ import annotations
