@@ -73,14 +73,17 @@ def _types_alone(func: Any, signature: Any) -> bool:
 
 
 def warm_up_sensors() -> None:
-    """Compile, or load, the sensor kernels (the physics' load in ``init_weather``)."""
+    """Compile, or load, the sensor kernels and the datagram reader's (the physics' load in
+    ``init_weather``)."""
     from server.logs import show_table
+    from server.net import intake
     from server.sensors import body_sensor, coach_vision, vision
 
     vision.warm_up()
     body_sensor.warm_up()
     coach_vision.warm_up()
     show_table.warm_up()
+    intake.warm_up()
 
 
 def warm_up_all() -> None:
