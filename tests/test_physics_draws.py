@@ -17,7 +17,7 @@ from protocol.params import player_params, server_params
 from protocol.player_types import generate
 from server.physics import step as physics
 from server.physics.commands import Commands
-from server.physics.draws import fill, state_view
+from server.physics.draws import buffer_view, fill, permutation, state_view
 from server.physics.params_view import ensure_params
 from server.physics.world import NUM_SLOTS, enable_player, new_world
 
@@ -39,6 +39,23 @@ def test_compiled_draws_are_the_generators_own() -> None:
         else:
             assert ours.uniform(-math.pi, math.pi, 3).tolist() == \
                 ref.uniform(-math.pi, math.pi, 3).tolist()
+    assert ours.bit_generator.state == ref.bit_generator.state
+
+
+def test_compiled_permutation_is_the_generators_own() -> None:
+    ours, ref = np.random.default_rng(7), np.random.default_rng(7)
+    view, kept = state_view(ours), buffer_view(ours)
+    assert view is not None and kept is not None
+    out = np.zeros(22, dtype=np.int64)
+    for i in range(600):
+        if i % 3 == 0:
+            n = 1 + i % 22
+            permutation(view, kept, n, out)
+            assert out[:n].tolist() == ref.permutation(n).tolist()
+        elif i % 3 == 1:
+            assert ours.integers(0, 2**32 - 1) == ref.integers(0, 2**32 - 1)
+        else:
+            assert ours.random() == ref.random()
     assert ours.bit_generator.state == ref.bit_generator.state
 
 
@@ -83,10 +100,11 @@ def test_fused_step_equals_the_separate_passes(monkeypatch: pytest.MonkeyPatch, 
         cmd_rng = np.random.default_rng(78)
         trail = []
         for t in range(60):
-            c = Commands(order=list(range(NUM_SLOTS)))
+            # the stadium's own commands have no order (the think phase shuffles the players)
+            c = Commands(order=None if t % 2 else list(range(NUM_SLOTS)))
             for s in range(NUM_SLOTS):
                 a, b = cmd_rng.uniform(-100, 100, 2)
-                kind = (s + t) % 5
+                kind = (s + t) % (9 if t % 3 else 3)  # every third cycle turns and dashes only
                 if kind == 0:
                     c.dash(s, float(a), float(b))
                 elif kind == 1:
@@ -95,12 +113,26 @@ def test_fused_step_equals_the_separate_passes(monkeypatch: pytest.MonkeyPatch, 
                     c.dash_legs(s, (float(a), float(b)), (float(a) / 2, 0.0))
                 elif kind == 3:
                     c.kick(s, abs(float(a)), float(b))
+                elif kind == 4:
+                    c.tackle(s, float(b), bool(t % 2))
+                elif kind == 5:
+                    c.catch(s, float(b))
+                elif kind == 6:
+                    c.pointto(s, abs(float(a)) / 4, float(b))
+                if s % 4 == 0:
+                    c.add_say(s)
                 c.turn_neck(s, float(b) / 3)
-            physics.step(w, c, rng, params)
+            if t % 4:  # the think phase's end (as the stadium runs it), or inside the step
+                physics.apply_commands(w, c, rng, params)
+                physics.step(w, c, rng, params, commands_applied=True)
+            else:
+                physics.step(w, c, rng, params)
             trail.append(b"".join(np.ascontiguousarray(x).tobytes() for x in (
                 w.pos, w.vel, w.accel, w.body, w.body_next, w.neck, w.stamina, w.effort,
                 w.recovery, w.capacity, w.state, w.shown_state, w.dash_count, w.arm_timer,
-                w.kick_cycles, w.dash_cycles, w.collide_post, w.ball_pos, w.ball_vel))
+                w.kick_cycles, w.dash_cycles, w.collide_post, w.ball_pos, w.ball_vel, w.turn_count,
+                w.neck_next, w.turn_neck_count, w.say_count, w.arm_dest, w.arm_timer,
+                w.tackle_cycles, w.tackle_count, w.kick_count))
                 + str((w.time, w.stoppage_time)).encode())
         runs.append((trail, rng.bit_generator.state))
     assert runs[0][0] == runs[1][0]

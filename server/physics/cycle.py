@@ -16,12 +16,16 @@ Generator calls, which cost more than the passes' own work.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
+from server.physics import commands as C
 from server.physics.collisions import _accelerate_players, _noise_wind_move
 from server.physics.compiled import njit
-from server.physics.draws import fill
+from server.physics.draws import fill, permutation
 from server.physics.stamina import _dash_kernel, _dash_turn_kernel, _update_stamina_kernel
+from server.physics.vecmath import DEG2RAD, RAD2DEG, bound, normalize_angle
 from server.physics.world import (
     DISCARD,
     FOUL_CHARGED,
@@ -35,7 +39,7 @@ from server.physics.world import (
     YELLOW_CARD,
 )
 
-__all__ = ["countdowns", "reset_state", "move_players", "end_step"]
+__all__ = ["countdowns", "reset_state", "move_players", "end_step", "think_turns"]
 
 
 @njit(cache=True)
@@ -71,6 +75,81 @@ def reset_state(state, shown_state, kick_cycles, tackle_cycles, foul_cycles):  #
         if foul_cycles[s] > 0:
             keep |= FOUL_CHARGED
         state[s] &= keep
+
+
+_TURN = C.TURN
+_POINT_NONE = C.POINT_NONE
+_ATTENTION_NONE = C.ATTENTION_NONE
+TURN = C.TURN
+
+
+@njit(cache=True)
+def _body_kinds(active, kick_cycles, tackle_cycles, foul_cycles, sent, kind, counts):  # pragma: no cover
+    """``Player::M_command_done`` / busy checks: the body command each slot executes (none for
+    a disabled player or one busy with a tackle, a foul charge or a kick) into ``kind``; per
+    (kind, side) counts into ``counts``; returns the bit set of kinds present."""
+    counts[:] = 0
+    present = 0
+    half = active.shape[0] // 2
+    for s in range(active.shape[0]):
+        k = sent[s]
+        if not active[s] or tackle_cycles[s] > 0 or foul_cycles[s] > 0 or kick_cycles[s] > 0:
+            k = 0
+        kind[s] = k
+        present |= 1 << k
+        counts[2 * k + (0 if s < half else 1)] += 1
+    return present
+
+
+@njit(cache=True)
+def _turn_kernel(kind, moment, body, vel, ptype, body_next, turn_count, t_inertia, minmoment,
+                 maxmoment, rand_l, rand_r, u):  # pragma: no cover
+    """``Player::turn``: moment * (1 + drand(-rand, rand)) / (1 + inertia_moment * speed), from
+    the uniform draws ``u`` (one per turning player with a nonzero rand, in slot order)."""
+    half = kind.shape[0] // 2
+    k = 0
+    for s in range(kind.shape[0]):
+        if kind[s] != _TURN:
+            continue
+        m = bound(moment[s], minmoment, maxmoment) * DEG2RAD
+        speed = math.sqrt(vel[s, 0] * vel[s, 0] + vel[s, 1] * vel[s, 1])
+        r = rand_l if s < half else rand_r
+        noise = 0.0
+        if 2.0 * r >= 1e-10:
+            noise = -r + (r - -r) * u[k]
+            k += 1
+        inertia = t_inertia[ptype[s]]
+        turned = body[s] * DEG2RAD + (1.0 + noise) * m / (1.0 + inertia * speed)
+        body_next[s] = normalize_angle(turned) * RAD2DEG
+        turn_count[s] += 1
+
+
+@njit(cache=True)
+def _turn_neck_kernel(active, moment, neck, neck_next, turn_neck_count, minneckmoment,
+                      maxneckmoment, minneckang, maxneckang):  # pragma: no cover
+    """``Player::turn_neck``: the neck angle plus the clamped moment, clamped to the neck range
+    (angles in radians; NaN moment = no turn_neck sent)."""
+    for s in range(active.shape[0]):
+        if not active[s] or np.isnan(moment[s]):
+            continue
+        mom = bound(moment[s], minneckmoment, maxneckmoment) * DEG2RAD
+        neck_next[s] = bound(neck[s] * DEG2RAD + mom, minneckang, maxneckang) * RAD2DEG
+        turn_neck_count[s] += 1
+
+
+@njit(cache=True)
+def _minor_kinds(active, say, say_count, point, attention, focus_dist, view_width):  # pragma: no cover
+    """Adds the accepted say messages to each enabled player's count, and tells whether any
+    enabled player sent a pointto, attentionto, change_focus or change_view."""
+    present = False
+    for s in range(active.shape[0]):
+        if not active[s]:
+            continue
+        say_count[s] += say[s]
+        if (point[s] != _POINT_NONE or attention[s] != _ATTENTION_NONE
+                or not np.isnan(focus_dist[s]) or view_width[s] >= 0):
+            present = True
+    return present
 
 
 @njit(cache=True)
@@ -131,3 +210,45 @@ def end_step(active, ptype, stamina, recovery, effort, capacity, hear_tm, hear_o
                            catch_ban, t_effort_min, t_effort_max, t_stamina_inc_max, smax, rdt,
                            rmin, rdec, edt, edec, eit, einc, use_cap, hmax, hinc)
     reset_state(state, shown_state, kick_cycles, tackle_cycles, foul_cycles)
+
+
+@njit(cache=True)
+def think_turns(st, present, kind, arg1, body, vel, ptype, body_next, turn_count, t_inertia,
+                turn_k, counts, u, active, turn_neck_moment, neck, neck_next, turn_neck_count,
+                neck_k, say, say_count, point, attention, focus_dist, view_width):  # pragma: no cover
+    """The end of the think phase's commands: the turns (with their noise draws, one per turning
+    player of a team with noise, in slot order), the neck turns, the say counts; returns
+    whether a pointto, attentionto, change_focus or change_view is left for the caller."""
+    if present & (1 << TURN):
+        minmoment, maxmoment, r_l, r_r = turn_k
+        draws = (counts[2 * TURN] if 2.0 * r_l >= 1e-10 else 0) + (
+            counts[2 * TURN + 1] if 2.0 * r_r >= 1e-10 else 0)
+        fill(st, u, draws)
+        _turn_kernel(kind, arg1, body, vel, ptype, body_next, turn_count, t_inertia, minmoment,
+                     maxmoment, r_l, r_r, u[:draws])
+    n0, n1, n2, n3 = neck_k
+    _turn_neck_kernel(active, turn_neck_moment, neck, neck_next, turn_neck_count, n0, n1, n2, n3)
+    return _minor_kinds(active, say, say_count, point, attention, focus_dist, view_width)
+
+
+@njit(cache=True)
+def think_commands(st, buf, shuffle, order, in_order, active, kick_cycles, tackle_cycles,
+                   foul_cycles, sent, kind, counts, arg1, body, vel, ptype, body_next,
+                   turn_count, t_inertia, turn_k, u, turn_neck_moment, neck, neck_next,
+                   turn_neck_count, neck_k, say, say_count, point, attention, focus_dist,
+                   view_width):  # pragma: no cover
+    """The think phase's commands up to what needs Python: the body kinds (busy players
+    excepted), the serving order's shuffle (``shuffle``: numpy's ``permutation`` into
+    ``order``), and, unless a kind of ``in_order`` (move, catch, tackle, kick) is present,
+    :func:`think_turns`. Returns (the kinds present, whether minor commands are left, whether
+    the turns ran)."""
+    present = _body_kinds(active, kick_cycles, tackle_cycles, foul_cycles, sent, kind, counts)
+    if shuffle:
+        permutation(st, buf, order.shape[0], order)
+    if present & in_order:
+        return present, False, False
+    minor = think_turns(st, present, kind, arg1, body, vel, ptype, body_next, turn_count,
+                        t_inertia, turn_k, counts, u, active, turn_neck_moment, neck, neck_next,
+                        turn_neck_count, neck_k, say, say_count, point, attention, focus_dist,
+                        view_width)
+    return present, minor, True

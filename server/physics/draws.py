@@ -7,8 +7,9 @@ the step run them as one call. The draws must stay numpy's, bit for bit and in t
 so that a seeded game is the same game: so the compiled code advances the very state of the
 Generator's PCG64 bit generator (through a view of its memory) exactly as numpy's
 ``pcg64_next64`` does, and turns it into a double as ``next_double`` does. Before and after,
-the Generator itself goes on from where the compiled draws left it; its buffered 32-bit half
-(``integers`` below 2**32) is not touched, as numpy's ``random`` does not touch it either.
+the Generator itself goes on from where the compiled draws left it. Doubles leave the
+bit generator's kept 32-bit half alone, as numpy's ``random`` does; a permutation draws
+32-bit halves and keeps one, as numpy's ``permutation`` does (:func:`buffer_view`).
 
 :func:`state_view` gives the view, or None for another bit generator (the caller then draws
 through the Generator as before). The compiled draws do not take the bit generator's lock: a
@@ -24,7 +25,7 @@ import numpy as np
 
 from server.physics.compiled import njit
 
-__all__ = ["state_view", "next_double", "fill"]
+__all__ = ["state_view", "buffer_view", "next_double", "fill", "permutation"]
 
 # PCG_DEFAULT_MULTIPLIER_128 of numpy's pcg64.h, as its two 64-bit halves
 _MULT_HI = np.uint64(2549297995355413924)
@@ -40,10 +41,10 @@ _TO_DOUBLE = 1.0 / 9007199254740992.0  # 2**-53
 
 
 @njit(cache=True, inline="always")
-def next_double(st):  # pragma: no cover
-    """One ``Generator.random()``: ``state = state * MULT + inc`` (128 bits, kept as the low and
-    high words ``st[0]``, ``st[1]``; ``inc`` in ``st[2]``, ``st[3]``), the XSL-RR output of the
-    new state, its top 53 bits times 2**-53."""
+def _next64(st):  # pragma: no cover
+    """``pcg64_next64``: ``state = state * MULT + inc`` (128 bits, kept as the low and high
+    words ``st[0]``, ``st[1]``; ``inc`` in ``st[2]``, ``st[3]``), then the XSL-RR output of the
+    new state."""
     lo = st[0]
     hi = st[1]
     a0 = lo & _MASK32
@@ -65,7 +66,50 @@ def next_double(st):  # pragma: no cover
     rot = out_hi >> _S58
     if rot != _ZERO:
         x = (x >> rot) | (x << ((_ZERO - rot) & _S63))
-    return np.float64(x >> _S11) * _TO_DOUBLE
+    return x
+
+
+@njit(cache=True, inline="always")
+def next_double(st):  # pragma: no cover
+    """One ``Generator.random()``: the top 53 bits of ``_next64`` times 2**-53."""
+    return np.float64(_next64(st) >> _S11) * _TO_DOUBLE
+
+
+@njit(cache=True, inline="always")
+def _next32(st, buf):  # pragma: no cover
+    """``pcg64_next32``: the half kept from the last 64-bit draw if there is one
+    (``buf[0]`` has_uint32, ``buf[1]`` uinteger), else the low half of a new one, keeping the
+    high half."""
+    if buf[0] != 0:
+        buf[0] = 0
+        return np.uint64(buf[1])
+    x = _next64(st)
+    buf[0] = 1
+    buf[1] = np.uint32(x >> _S32)
+    return x & _MASK32
+
+
+@njit(cache=True)
+def permutation(st, buf, n, out):  # pragma: no cover
+    """``out[:n] = Generator.permutation(n)``: Fisher-Yates from the end, each index drawn by
+    numpy's ``random_interval`` (32-bit draws masked to the bound's bits, rejected above it)."""
+    for i in range(n):
+        out[i] = i
+    for i in range(n - 1, 0, -1):
+        mx = np.uint64(i)
+        mask = mx
+        mask |= mask >> np.uint64(1)
+        mask |= mask >> np.uint64(2)
+        mask |= mask >> np.uint64(4)
+        mask |= mask >> np.uint64(8)
+        mask |= mask >> np.uint64(16)
+        v = _next32(st, buf) & mask
+        while v > mx:
+            v = _next32(st, buf) & mask
+        j = np.int64(v)
+        t = out[j]
+        out[j] = out[i]
+        out[i] = t
 
 
 @njit(cache=True)
@@ -76,6 +120,28 @@ def fill(st, out, n):  # pragma: no cover
 
 
 _VIEWS: dict[int, tuple[Any, np.ndarray]] = {}
+_BUFFERS: dict[int, tuple[Any, np.ndarray]] = {}
+
+
+def buffer_view(rng: np.random.Generator) -> np.ndarray | None:
+    """``rng``'s PCG64 kept 32-bit half (has_uint32, uinteger) as a uint32 array over the bit
+    generator's memory (``pcg64_state``, after its pointer), or None where
+    :func:`state_view` is None or the memory does not hold what the state says."""
+    hit = _BUFFERS.get(id(rng))
+    if hit is not None and hit[0] is rng:
+        return hit[1]
+    if state_view(rng) is None:
+        return None
+    bitgen = rng.bit_generator
+    view = np.ctypeslib.as_array((ctypes.c_uint32 * 2).from_address(
+        bitgen.ctypes.state_address + ctypes.sizeof(ctypes.c_void_p)))
+    state = bitgen.state
+    if (int(view[0]) != int(state["has_uint32"]) or int(view[1]) != int(state["uinteger"])):
+        return None
+    if len(_BUFFERS) > 8:
+        _BUFFERS.clear()
+    _BUFFERS[id(rng)] = (rng, view)
+    return view
 
 
 def state_view(rng: np.random.Generator) -> np.ndarray | None:

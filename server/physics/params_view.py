@@ -38,6 +38,7 @@ class PhysicsParams:
         self.scratch_maxrnd = np.zeros(NUM_SLOTS)
         self.scratch_near = np.zeros(NUM_SLOTS, dtype=bool)
         self.scratch_u = np.zeros(4 * NUM_SLOTS)  # the step's uniform draws (cycle.py)
+        self.scratch_order = np.zeros(NUM_SLOTS, dtype=np.int64)  # a serving order (cycle.py)
         self.scratch_omega = np.zeros(NUM_SLOTS)
         self.scratch_rand = np.zeros(NUM_SLOTS)
         self.scratch_kind = np.zeros(NUM_SLOTS, dtype=np.int64)

@@ -55,11 +55,19 @@ from server.physics.collisions import (
     inc_players,
     post_players,
 )
-from server.physics.compiled import njit
+from server.physics.cycle import (
+    _body_kinds,
+    _minor_kinds,
+    _turn_kernel,
+    _turn_neck_kernel,
+    end_step,
+    move_players,
+    think_commands,
+    think_turns,
+)
 from server.physics.cycle import countdowns as _countdowns
-from server.physics.cycle import end_step, move_players
 from server.physics.cycle import reset_state as _reset_state
-from server.physics.draws import state_view
+from server.physics.draws import buffer_view, state_view
 from server.physics.kick import _notify, goalie_catch, kick, tackle
 from server.physics.modes import MOVE_MODES, STOPPED_MOVING_MODES
 from server.physics.params_view import PhysicsParams, ensure_params, team_noise
@@ -67,10 +75,8 @@ from server.physics.stamina import _dash_consts, _stamina_consts, apply_dash, up
 from server.physics.vecmath import (
     DEG2RAD,
     RAD2DEG,
-    bound,
     c_cos,
     c_sin,
-    normalize_angle,
     normalize_rad,
 )
 from server.physics.world import (
@@ -92,15 +98,36 @@ def apply_commands(world: World, commands: C.Commands, rng: np.random.Generator,
     """Run one think phase's commands (rcssserver runs them on arrival, before the step).
 
     Dashes are only recorded by rcssserver's legs at this point; :func:`step` applies them.
+    With numpy's PCG64 Generator the compiled part runs as one call with its draws inside
+    (:func:`server.physics.cycle.think_commands`), else as separate passes; the same
+    numbers either way.
     """
     active = world.active
     kind = params.scratch_kind
     counts = params.scratch_counts
-    present = _body_kinds(active, world.kick_cycles, world.tackle_cycles, world.foul_cycles,
-                          commands.kind, kind, counts)
+    st = state_view(rng)
+    buf = buffer_view(rng) if st is not None else None
     order = commands.order
-    if order is None:
-        order = rng.permutation(NUM_SLOTS).tolist()
+    if buf is None:
+        present = _body_kinds(active, world.kick_cycles, world.tackle_cycles, world.foul_cycles,
+                              commands.kind, kind, counts)
+        if order is None:
+            order = rng.permutation(NUM_SLOTS).tolist()
+        turned = False
+    else:
+        present, minor, turned = think_commands(
+            st, buf, order is None, params.scratch_order, _IN_ORDER_KINDS, active,
+            world.kick_cycles, world.tackle_cycles, world.foul_cycles, commands.kind, kind, counts,
+            commands.arg1, world.body, world.vel, world.ptype, world.body_next, world.turn_count,
+            params.t_inertia_moment, params.consts("turn", _turn_consts), params.scratch_u,
+            commands.turn_neck_moment, world.neck, world.neck_next, world.turn_neck_count,
+            params.consts("turn_neck", _turn_neck_consts), commands.say, world.say_count,
+            commands.point, commands.attention, commands.focus_moment_dist, commands.view_width)
+        if turned:
+            _apply_minor(world, commands, params, active, minor)
+            return
+        if order is None:
+            order = params.scratch_order.tolist()
     body = world.body
     if present & _IN_ORDER_KINDS:
         body = world.body.copy()  # the turns below use the body angles from before these
@@ -122,6 +149,16 @@ def apply_commands(world: World, commands: C.Commands, rng: np.random.Generator,
         if queued[C.KICK]:
             k = np.array(queued[C.KICK], dtype=np.int64)
             kick(world, params, k, commands.arg1[k], commands.arg2[k], body_rad, rng, referee)
+    if buf is not None:
+        minor = think_turns(
+            st, present, kind, commands.arg1, body, world.vel, world.ptype, world.body_next,
+            world.turn_count, params.t_inertia_moment, params.consts("turn", _turn_consts),
+            counts, params.scratch_u, active, commands.turn_neck_moment, world.neck,
+            world.neck_next, world.turn_neck_count, params.consts("turn_neck", _turn_neck_consts),
+            commands.say, world.say_count, commands.point, commands.attention,
+            commands.focus_moment_dist, commands.view_width)
+        _apply_minor(world, commands, params, active, minor)
+        return
     if present & (1 << C.TURN):
         minmoment, maxmoment, r_l, r_r = params.consts("turn", _turn_consts)
         draws = (counts[2 * C.TURN] if 2.0 * r_l >= 1e-10 else 0) + (
@@ -147,64 +184,7 @@ def _turn_neck_consts(sp: Any) -> tuple:
 
 
 _EMPTY = np.zeros(0)
-_TURN = C.TURN
-_POINT_NONE = C.POINT_NONE
-_ATTENTION_NONE = C.ATTENTION_NONE
 _IN_ORDER_KINDS = (1 << C.MOVE) | (1 << C.CATCH) | (1 << C.TACKLE) | (1 << C.KICK)
-
-
-@njit(cache=True)
-def _body_kinds(active, kick_cycles, tackle_cycles, foul_cycles, sent, kind, counts):  # pragma: no cover
-    """``Player::M_command_done`` / busy checks: the body command each slot executes (none for
-    a disabled player or one busy with a tackle, a foul charge or a kick) into ``kind``; per
-    (kind, side) counts into ``counts``; returns the bit set of kinds present."""
-    counts[:] = 0
-    present = 0
-    half = active.shape[0] // 2
-    for s in range(active.shape[0]):
-        k = sent[s]
-        if not active[s] or tackle_cycles[s] > 0 or foul_cycles[s] > 0 or kick_cycles[s] > 0:
-            k = 0
-        kind[s] = k
-        present |= 1 << k
-        counts[2 * k + (0 if s < half else 1)] += 1
-    return present
-
-
-@njit(cache=True)
-def _turn_kernel(kind, moment, body, vel, ptype, body_next, turn_count, t_inertia, minmoment,
-                 maxmoment, rand_l, rand_r, u):  # pragma: no cover
-    """``Player::turn``: moment * (1 + drand(-rand, rand)) / (1 + inertia_moment * speed), from
-    the uniform draws ``u`` (one per turning player with a nonzero rand, in slot order)."""
-    half = kind.shape[0] // 2
-    k = 0
-    for s in range(kind.shape[0]):
-        if kind[s] != _TURN:
-            continue
-        m = bound(moment[s], minmoment, maxmoment) * DEG2RAD
-        speed = math.sqrt(vel[s, 0] * vel[s, 0] + vel[s, 1] * vel[s, 1])
-        r = rand_l if s < half else rand_r
-        noise = 0.0
-        if 2.0 * r >= 1e-10:
-            noise = -r + (r - -r) * u[k]
-            k += 1
-        inertia = t_inertia[ptype[s]]
-        turned = body[s] * DEG2RAD + (1.0 + noise) * m / (1.0 + inertia * speed)
-        body_next[s] = normalize_angle(turned) * RAD2DEG
-        turn_count[s] += 1
-
-
-@njit(cache=True)
-def _turn_neck_kernel(active, moment, neck, neck_next, turn_neck_count, minneckmoment,
-                      maxneckmoment, minneckang, maxneckang):  # pragma: no cover
-    """``Player::turn_neck``: the neck angle plus the clamped moment, clamped to the neck range
-    (angles in radians; NaN moment = no turn_neck sent)."""
-    for s in range(active.shape[0]):
-        if not active[s] or np.isnan(moment[s]):
-            continue
-        mom = bound(moment[s], minneckmoment, maxneckmoment) * DEG2RAD
-        neck_next[s] = bound(neck[s] * DEG2RAD + mom, minneckang, maxneckang) * RAD2DEG
-        turn_neck_count[s] += 1
 
 
 def _visible_angle(sp: Any, width: int, synch: bool) -> float:
@@ -215,11 +195,14 @@ def _visible_angle(sp: Any, width: int, synch: bool) -> float:
 
 
 def _apply_minor(world: World, commands: C.Commands, params: PhysicsParams,
-                 active: np.ndarray) -> None:
-    """pointto, attentionto, change_focus, change_view and say counts."""
+                 active: np.ndarray, present: bool | None = None) -> None:
+    """pointto, attentionto, change_focus, change_view and say counts (``present``: the say
+    counts were added already, and whether any of the others was sent)."""
     sp = params.sp
-    present = _minor_kinds(active, commands.say, world.say_count, commands.point,
-                           commands.attention, commands.focus_moment_dist, commands.view_width)
+    if present is None:
+        present = _minor_kinds(active, commands.say, world.say_count, commands.point,
+                               commands.attention, commands.focus_moment_dist,
+                               commands.view_width)
     if not present:
         return
     for s in np.flatnonzero(active & (commands.point != C.POINT_NONE)):
@@ -267,21 +250,6 @@ def _apply_minor(world: World, commands: C.Commands, params: PhysicsParams,
             half = _visible_angle(sp, width, synch) * 0.5
             world.focus_dir[s] = min(max(world.focus_dir[s] * DEG2RAD, -half), half) * RAD2DEG
         world.change_view_count[s] += 1
-
-
-@njit(cache=True)
-def _minor_kinds(active, say, say_count, point, attention, focus_dist, view_width):  # pragma: no cover
-    """Adds the accepted say messages to each enabled player's count, and tells whether any
-    enabled player sent a pointto, attentionto, change_focus or change_view."""
-    present = False
-    for s in range(active.shape[0]):
-        if not active[s]:
-            continue
-        say_count[s] += say[s]
-        if (point[s] != _POINT_NONE or attention[s] != _ATTENTION_NONE
-                or not np.isnan(focus_dist[s]) or view_width[s] >= 0):
-            present = True
-    return present
 
 
 def _player_move(world: World, params: PhysicsParams, s: int, x: float, y: float,
