@@ -65,6 +65,25 @@ class See:
     objects: list[SeenObject]
 
 
+class _Lazy:
+    """A SenseBody field built from the kept message text when first read or written."""
+
+    def __init__(self, slot: str) -> None:
+        self.slot = slot
+
+    def __get__(self, obj: SenseBody | None, owner: type | None = None) -> object:
+        if obj is None:
+            return self
+        if obj._text is not None:
+            obj._fill()
+        return getattr(obj, self.slot)
+
+    def __set__(self, obj: SenseBody, value: object) -> None:
+        if obj._text is not None:
+            obj._fill()
+        setattr(obj, self.slot, value)
+
+
 class SenseBody:
     """The fields of ``sense_body`` by name; ``raw`` keeps every sub-expression for the rest.
 
@@ -103,29 +122,8 @@ class SenseBody:
         rec = _regex_sense_body(text)  # type: ignore[arg-type]
         self._counts, self._raw = rec[1].counts, rec[1].raw  # type: ignore[index,union-attr]
 
-    @property
-    def counts(self) -> dict[str, int]:
-        if self._text is not None:
-            self._fill()
-        return self._counts
-
-    @counts.setter
-    def counts(self, value: dict[str, int]) -> None:
-        if self._text is not None:
-            self._fill()
-        self._counts = value
-
-    @property
-    def raw(self) -> dict[str, list]:
-        if self._text is not None:
-            self._fill()
-        return self._raw
-
-    @raw.setter
-    def raw(self, value: dict[str, list]) -> None:
-        if self._text is not None:
-            self._fill()
-        self._raw = value
+    counts = _Lazy("_counts")
+    raw = _Lazy("_raw")
 
     def __eq__(self, other: object) -> bool:
         if other.__class__ is not self.__class__:
@@ -397,14 +395,10 @@ def _fast_see(text: str) -> tuple[str, object] | None:
     """A see object misses the group cache most of the time (a moving player reads new
     distances every cycle), so objects are cut further: the name (a flag, mostly) and each
     value token are remembered by their text, and the values are then what ``_seen`` does.
-    The message is cut into its objects by :func:`_see_objects` (``_SEE_RE`` and ``_OBJ_RE``
-    where that cannot decide)."""
-    cut = _see_objects(text, "(see ")
+    The message is cut into its objects by :func:`_see_objects`."""
+    cut = _see_objects(text, "(see ", _SEE_RE)
     if cut is None:
-        m = _SEE_RE.fullmatch(text)
-        if m is None:
-            return None
-        cut = m.group(1), _OBJ_RE.findall(m.group(2))
+        return None
     names, get = _NAMES, _NUMS.get
     objs: list[SeenObject] = []
     append = objs.append
@@ -434,7 +428,20 @@ def _fast_see(text: str) -> tuple[str, object] | None:
 _CONTROL_WS = ("\t", "\n", "\r", "\x0b", "\x0c")
 
 
-def _see_objects(text: str, head: str) -> tuple[str, list[tuple[str, str]]] | None:
+def _see_objects(text: str, head: str, pattern: re.Pattern) -> tuple[str, list] | None:
+    """A see's or see_global's time and (name text, values text) pairs: cut by
+    :func:`_split_objects` where that is certain, else by ``pattern`` and ``_OBJ_RE``; None
+    when the message is not of that shape (the generic path reads it)."""
+    cut = _split_objects(text, head)
+    if cut is None:
+        m = pattern.fullmatch(text)
+        if m is None:
+            return None
+        cut = m.group(1), _OBJ_RE.findall(m.group(2))
+    return cut
+
+
+def _split_objects(text: str, head: str) -> tuple[str, list[tuple[str, str]]] | None:
     """A see's (``head`` ``"(see "``) or see_global's time and objects as (name text,
     values text) pairs, cut at ``") (("`` by ``str.split``; None where the regular expressions
     must decide (no object, a quoted paren, other whitespace than single spaces among the
@@ -498,12 +505,9 @@ def _fast_see_global(text: str) -> tuple[str, object] | None:
     """The ball and the moving players read new values every cycle, so a message of the see's
     shape (every object a name and atoms) is read like a see (:func:`_values`, the non-numbers
     left out as ``_see_global`` does)."""
-    cut = _see_objects(text, "(see_global ")
+    cut = _see_objects(text, "(see_global ", _SEE_GLOBAL_OBJ_RE)
     if cut is None:
-        m = _SEE_GLOBAL_OBJ_RE.fullmatch(text)
-        if m is None:
-            return None
-        cut = m.group(1), _OBJ_RE.findall(m.group(2))
+        return None
     names = _NAMES
     ball = None
     players: list[GlobalObject] = []

@@ -111,7 +111,7 @@ def _cut_by_patterns(text: str, pattern: object) -> tuple | None:
 def _check_cuts(text: str) -> None:
     """Where a cutter by ``str.split`` decides, it decides as the regular expressions do."""
     for head, pattern in (("(see ", sensors._SEE_RE), ("(see_global ", sensors._SEE_GLOBAL_OBJ_RE)):
-        cut = sensors._see_objects(text, head)
+        cut = sensors._split_objects(text, head)
         if cut is not None:
             assert cut == _cut_by_patterns(text, pattern), text
     rec = sensors._fast_sense_body(text) if text.startswith("(sens") else None
@@ -127,8 +127,8 @@ def test_cuts_agree_with_the_patterns(text: str) -> None:
 
 
 def test_cuts_taken_for_server_shapes() -> None:
-    assert sensors._see_objects(MESSAGES[0], "(see ") is not None
-    assert sensors._see_objects(MESSAGES[4], "(see_global ") is not None
+    assert sensors._split_objects(MESSAGES[0], "(see ") is not None
+    assert sensors._split_objects(MESSAGES[4], "(see_global ") is not None
     rec = sensors._fast_sense_body(MESSAGES[2])
     assert rec is not None and rec[1]._text is not None
     assert rec[1].counts["dash"] == 28 and rec[1]._text is None  # built when asked for
