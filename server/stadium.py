@@ -44,6 +44,7 @@ from server.net.netio import Addr, Poller
 from server.net.player_parser import parse_player_commands
 from server.physics import step as physics
 from server.physics.commands import Commands
+from server.physics.draws import permuted
 from server.physics.modes import PLAY_MODES
 from server.physics.params_view import ensure_params
 from server.physics.world import (
@@ -410,7 +411,7 @@ class Stadium(Admission, PlayerCommands):
         clients = self.players_by_slot()
         if len(clients) < 2:
             return clients  # a permutation of one draws nothing: the stream is the same
-        return [clients[i] for i in self.rng.permutation(len(clients)).tolist()]
+        return [clients[i] for i in permuted(self.rng, len(clients))]
 
     def think_targets(self) -> list[Client]:
         """Who gets ``(think)`` and must answer ``(done)``: every enabled player, and eye-on

@@ -17,7 +17,7 @@ from protocol.params import player_params, server_params
 from protocol.player_types import generate
 from server.physics import step as physics
 from server.physics.commands import Commands
-from server.physics.draws import buffer_view, fill, permutation, state_view
+from server.physics.draws import buffer_view, fill, permutation, permuted, state_view
 from server.physics.params_view import ensure_params
 from server.physics.world import NUM_SLOTS, enable_player, new_world
 
@@ -56,7 +56,11 @@ def test_compiled_permutation_is_the_generators_own() -> None:
             assert ours.integers(0, 2**32 - 1) == ref.integers(0, 2**32 - 1)
         else:
             assert ours.random() == ref.random()
+            n = i % 30
+            assert permuted(ours, n) == ref.permutation(n).tolist()
     assert ours.bit_generator.state == ref.bit_generator.state
+    other = np.random.Generator(np.random.MT19937(3))
+    assert permuted(other, 9) == np.random.Generator(np.random.MT19937(3)).permutation(9).tolist()
 
 
 def test_only_numpys_pcg64_is_drawn_from_compiled_code() -> None:

@@ -25,7 +25,7 @@ import numpy as np
 
 from server.physics.compiled import njit
 
-__all__ = ["state_view", "buffer_view", "next_double", "fill", "permutation"]
+__all__ = ["state_view", "buffer_view", "next_double", "fill", "permutation", "permuted"]
 
 # PCG_DEFAULT_MULTIPLIER_128 of numpy's pcg64.h, as its two 64-bit halves
 _MULT_HI = np.uint64(2549297995355413924)
@@ -165,3 +165,18 @@ def state_view(rng: np.random.Generator) -> np.ndarray | None:
         _VIEWS.clear()
     _VIEWS[id(rng)] = (rng, view)  # the Generator is kept: its id stays its own
     return view
+
+
+_ORDER = np.zeros(64, dtype=np.int64)
+
+
+def permuted(rng: np.random.Generator, n: int) -> list[int]:
+    """``rng.permutation(n).tolist()``, drawn by :func:`permutation` when ``rng`` is numpy's
+    PCG64 (the same list, the Generator left the same). Why: the stadium shuffles its players
+    for every sense_body and visual tick, and numpy's call and its array were most of that."""
+    st = state_view(rng)
+    buf = buffer_view(rng) if st is not None else None
+    if buf is None or n > _ORDER.shape[0]:
+        return rng.permutation(n).tolist()
+    permutation(st, buf, n, _ORDER)
+    return _ORDER[:n].tolist()

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
+from server.physics.draws import permuted
 from server.physics.world import SLOT_SIDE, reset_collision_flags
 from server.sensors import audio, body_sensor, fullstate, vision
 
@@ -75,7 +76,7 @@ class SensorHub:
         if not due:
             return
         if len(due) > 1:
-            due = [due[i] for i in st.rng.permutation(len(due)).tolist()]
+            due = [due[i] for i in permuted(st.rng, len(due))]
         texts = vision.see_for(
             w, tuple([int(c.slot) for c in due]), tuple([float(c.version) for c in due]),
             tuple([self.visible_angle(c) for c in due]),
