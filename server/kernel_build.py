@@ -75,8 +75,8 @@ def _types_alone(func: Any, signature: Any) -> bool:
 def warm_up_sensors() -> None:
     """Compile, or load, the sensor kernels and the datagram reader's (the physics' load in
     ``init_weather``)."""
+    from server import intake
     from server.logs import show_table
-    from server.net import intake
     from server.sensors import body_sensor, coach_vision, vision
 
     vision.warm_up()

@@ -23,6 +23,7 @@ import numpy as np
 
 from protocol.numfmt import datagram
 from protocol.player_types import generate as generate_player_types
+from server import intake
 from server.admission import (
     READ_OLCOACH_PORT,
     READ_PLAYER_PORT,
@@ -38,7 +39,6 @@ from server.logs.gamelog import GameLogger
 from server.logs.keepaway_log import KeepawayLog
 from server.logs.monitor import MSG_BOARD, MonitorHub, coach_board_text
 from server.logs.results import results_text
-from server.net import intake
 from server.net.clients import Client, CoachClient, MonitorClient, PlayerClient
 from server.net.netio import Addr, Poller
 from server.net.player_parser import parse_player_commands
@@ -202,7 +202,7 @@ class Stadium(Admission, PlayerCommands):
             if self.logger.logging:
                 team = self.world.team_names[int(SLOT_SIDE[client.slot])]
                 self.logger.recv_player(str(team), client.slot % TEAM_SIZE + 1, text)
-            c = self.commands  # the plain datagrams in one compiled call (server.net.intake)
+            c = self.commands  # the plain datagrams in one compiled call (server.intake)
             done = intake.take(np.frombuffer(data, dtype=np.uint8), len(text), self.world.active,
                                client.slot, c.kind, c.arg1, c.arg2, c.foul, c.leg_kind,
                                c.leg_power, c.leg_dir, c.turn_neck_moment) \

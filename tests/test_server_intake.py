@@ -1,4 +1,4 @@
-"""A player's plain datagrams read in one compiled call (server.net.intake) do exactly what the
+"""A player's plain datagrams read in one compiled call (server.intake) do exactly what the
 player grammar and the command handlers do.
 
 Why: the compiled reader exists only for speed; every datagram it takes must leave the
@@ -16,7 +16,7 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 import server.stadium as stadium_module
-from server.net import intake
+from server import intake
 from tests.refharness import Match
 from tests.test_server_player_parser_fast import _command, _plain
 
