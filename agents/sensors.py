@@ -566,8 +566,7 @@ def _fast_sense_body(text: str) -> tuple[str, object] | None:
             if entry is cache:
                 if _GROUP_RE.fullmatch(g) is None:
                     return _regex_sense_body(text)
-                entry = _sense_group(g)
-                _remember(cache, g, entry)
+                entry = _new_group(g)
         else:
             g = "(" + p + ")"
             entry = get(g, cache)
@@ -578,8 +577,7 @@ def _fast_sense_body(text: str) -> tuple[str, object] | None:
                         continue
                     if _GROUP_RE.fullmatch(g) is None:
                         return _regex_sense_body(text)
-                entry = _sense_group(g)
-                _remember(cache, g, entry)
+                entry = _new_group(g)
         if entry is None:
             continue
         action = entry[3]  # type: ignore[index]
@@ -610,8 +608,7 @@ def _regex_sense_body(text: str) -> tuple[str, object] | None:
     for g in _GROUP_RE.findall(m.group(2)):
         entry = cache.get(g, cache)
         if entry is cache:
-            entry = _sense_group(g)
-            _remember(cache, g, entry)
+            entry = _new_group(g)
         if entry is None:
             continue
         head, args, nested, action, value = entry  # type: ignore[misc]
@@ -626,6 +623,13 @@ def _regex_sense_body(text: str) -> tuple[str, object] | None:
         elif action is not None:
             _apply(sb, head, action, value)
     return "sense_body", sb
+
+
+def _new_group(g: str) -> tuple | None:
+    """A sense_body group's cache entry (:func:`_sense_group`), made and remembered."""
+    entry = _sense_group(g)
+    _remember(_SUBS, g, entry)
+    return entry
 
 
 #: a group of atoms only, one space apart: ``(stamina 7475 1 129925)``

@@ -80,7 +80,6 @@ def reset_state(state, shown_state, kick_cycles, tackle_cycles, foul_cycles):  #
 _TURN = C.TURN
 _POINT_NONE = C.POINT_NONE
 _ATTENTION_NONE = C.ATTENTION_NONE
-TURN = C.TURN
 
 
 @njit(cache=True)
@@ -219,10 +218,10 @@ def think_turns(st, present, kind, arg1, body, vel, ptype, body_next, turn_count
     """The end of the think phase's commands: the turns (with their noise draws, one per turning
     player of a team with noise, in slot order), the neck turns, the say counts; returns
     whether a pointto, attentionto, change_focus or change_view is left for the caller."""
-    if present & (1 << TURN):
+    if present & (1 << _TURN):
         minmoment, maxmoment, r_l, r_r = turn_k
-        draws = (counts[2 * TURN] if 2.0 * r_l >= 1e-10 else 0) + (
-            counts[2 * TURN + 1] if 2.0 * r_r >= 1e-10 else 0)
+        draws = (counts[2 * _TURN] if 2.0 * r_l >= 1e-10 else 0) + (
+            counts[2 * _TURN + 1] if 2.0 * r_r >= 1e-10 else 0)
         fill(st, u, draws)
         _turn_kernel(kind, arg1, body, vel, ptype, body_next, turn_count, t_inertia, minmoment,
                      maxmoment, r_l, r_r, u[:draws])
@@ -232,16 +231,15 @@ def think_turns(st, present, kind, arg1, body, vel, ptype, body_next, turn_count
 
 
 @njit(cache=True)
-def think_commands(st, buf, shuffle, order, in_order, active, kick_cycles, tackle_cycles,
-                   foul_cycles, sent, kind, counts, arg1, body, vel, ptype, body_next,
-                   turn_count, t_inertia, turn_k, u, turn_neck_moment, neck, neck_next,
-                   turn_neck_count, neck_k, say, say_count, point, attention, focus_dist,
-                   view_width):  # pragma: no cover
+def think_commands(st, buf, shuffle, order, in_order, kick_cycles, tackle_cycles, foul_cycles,
+                   sent, kind, arg1, body, vel, ptype, body_next, turn_count, t_inertia, turn_k,
+                   counts, u, active, turn_neck_moment, neck, neck_next, turn_neck_count, neck_k,
+                   say, say_count, point, attention, focus_dist, view_width):  # pragma: no cover
     """The think phase's commands up to what needs Python: the body kinds (busy players
     excepted), the serving order's shuffle (``shuffle``: numpy's ``permutation`` into
     ``order``), and, unless a kind of ``in_order`` (move, catch, tackle, kick) is present,
-    :func:`think_turns`. Returns (the kinds present, whether minor commands are left, whether
-    the turns ran)."""
+    :func:`think_turns` (whose arguments after ``present`` are this one's after ``sent``).
+    Returns (the kinds present, whether minor commands are left, whether the turns ran)."""
     present = _body_kinds(active, kick_cycles, tackle_cycles, foul_cycles, sent, kind, counts)
     if shuffle:
         permutation(st, buf, order.shape[0], order)

@@ -113,16 +113,11 @@ def apply_commands(world: World, commands: C.Commands, rng: np.random.Generator,
                               commands.kind, kind, counts)
         if order is None:
             order = rng.permutation(NUM_SLOTS).tolist()
-        turned = False
     else:
         present, minor, turned = think_commands(
-            st, buf, order is None, params.scratch_order, _IN_ORDER_KINDS, active,
-            world.kick_cycles, world.tackle_cycles, world.foul_cycles, commands.kind, kind, counts,
-            commands.arg1, world.body, world.vel, world.ptype, world.body_next, world.turn_count,
-            params.t_inertia_moment, params.consts("turn", _turn_consts), params.scratch_u,
-            commands.turn_neck_moment, world.neck, world.neck_next, world.turn_neck_count,
-            params.consts("turn_neck", _turn_neck_consts), commands.say, world.say_count,
-            commands.point, commands.attention, commands.focus_moment_dist, commands.view_width)
+            st, buf, order is None, params.scratch_order, _IN_ORDER_KINDS, world.kick_cycles,
+            world.tackle_cycles, world.foul_cycles, commands.kind,
+            *_turn_args(world, commands, params, world.body))
         if turned:
             _apply_minor(world, commands, params, active, minor)
             return
@@ -150,13 +145,7 @@ def apply_commands(world: World, commands: C.Commands, rng: np.random.Generator,
             k = np.array(queued[C.KICK], dtype=np.int64)
             kick(world, params, k, commands.arg1[k], commands.arg2[k], body_rad, rng, referee)
     if buf is not None:
-        minor = think_turns(
-            st, present, kind, commands.arg1, body, world.vel, world.ptype, world.body_next,
-            world.turn_count, params.t_inertia_moment, params.consts("turn", _turn_consts),
-            counts, params.scratch_u, active, commands.turn_neck_moment, world.neck,
-            world.neck_next, world.turn_neck_count, params.consts("turn_neck", _turn_neck_consts),
-            commands.say, world.say_count, commands.point, commands.attention,
-            commands.focus_moment_dist, commands.view_width)
+        minor = think_turns(st, present, *_turn_args(world, commands, params, body))
         _apply_minor(world, commands, params, active, minor)
         return
     if present & (1 << C.TURN):
@@ -169,6 +158,18 @@ def apply_commands(world: World, commands: C.Commands, rng: np.random.Generator,
     _turn_neck_kernel(active, commands.turn_neck_moment, world.neck, world.neck_next,
                       world.turn_neck_count, *params.consts("turn_neck", _turn_neck_consts))
     _apply_minor(world, commands, params, active)
+
+
+def _turn_args(world: World, commands: C.Commands, params: PhysicsParams,
+               body: np.ndarray) -> tuple:
+    """The arguments of :func:`server.physics.cycle.think_turns` after ``present`` (the turns
+    read ``body``: the body angles from before the cycle's kicks, tackles and moves)."""
+    return (params.scratch_kind, commands.arg1, body, world.vel, world.ptype, world.body_next,
+            world.turn_count, params.t_inertia_moment, params.consts("turn", _turn_consts),
+            params.scratch_counts, params.scratch_u, world.active, commands.turn_neck_moment,
+            world.neck, world.neck_next, world.turn_neck_count,
+            params.consts("turn_neck", _turn_neck_consts), commands.say, world.say_count,
+            commands.point, commands.attention, commands.focus_moment_dist, commands.view_width)
 
 
 def _turn_consts(sp: Any) -> tuple:
