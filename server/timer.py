@@ -33,12 +33,6 @@ MAX_CYCLES_MISSED = 20
 # a time, and yields to trio (signals) when YIELD_S have passed since it last did
 BLOCK_S = 0.05
 YIELD_S = 0.02
-# synch mode queues a cycle's sends (Poller.flush) while at most this many players play: with a
-# few clients one wake-up a cycle saves more than it costs; with a full match, datagrams sent as
-# they are made let the clients work on the other core while the server builds the rest, and
-# their (done)s then come in fewer wake-ups (measured side by side: 1 player +15 %, 6 the
-# same, 22 -6 % cycles per CPU second when queued)
-DEFER_MAX_PLAYERS = 11
 
 
 def _run(stadium: Stadium, phase: Any) -> None:
@@ -225,7 +219,6 @@ async def think_phase(stadium: Stadium, state: dict[str, float]) -> bool:
     own = bool(state.get("own_thread"))
     waited = w.time <= 0
     if waited:
-        poller.flush()
         await trio.sleep(0.05)
         state["yielded"] = trio.current_time()
     targets = stadium.think_targets()
@@ -235,7 +228,7 @@ async def think_phase(stadium: Stadium, state: dict[str, float]) -> bool:
     start = trio.current_time()
     deadline = start + MAX_MSEC_WAITED / 1000.0
     # Blocking in the poller, the first read waits for what the block reports (the (think)s
-    # were only queued: nobody has answered yet), and each later read takes the sockets the
+    # have only just gone out: an answer already there is reported at once), and each later read takes the sockets the
     # block found ready (see Poller.drain). With nobody to wait for, the one read is a full
     # drain: it is what takes in a newcomer's init.
     waiting = any(c.connected for c in targets)
@@ -251,7 +244,6 @@ async def think_phase(stadium: Stadium, state: dict[str, float]) -> bool:
             # Yield to trio now and then even when nobody is waited for (no clients: the
             # loop would otherwise never give the signal watcher a chance).
             if own and trio.current_time() - state.get("yielded", 0.0) >= YIELD_S:
-                poller.flush()
                 await trio.lowlevel.checkpoint()
                 state["yielded"] = trio.current_time()
             elif not own and not waited:
@@ -293,23 +285,17 @@ async def run_synch(stadium: Stadium, max_cycles: int | None = None, *,
     lcmt = 0.0
     state: dict[str, float] = {"missed": 0, "yielded": trio.current_time(),
                                "own_thread": own_thread}
-    poller = stadium.poller
     plan = synch_plan(sp)
-    try:
-        if plan is not None:
-            await _run_plan(stadium, plan, state, max_cycles)
+    if plan is not None:
+        await _run_plan(stadium, plan, state, max_cycles)
+        return
+    while stadium.alive:
+        lcmt, think = s.advance(stadium, lcmt)
+        if max_cycles is not None and s.steps >= max_cycles:
             return
-        while stadium.alive:
-            _set_defer(stadium)
-            lcmt, think = s.advance(stadium, lcmt)
-            if max_cycles is not None and s.steps >= max_cycles:
-                return
-            if think:
-                await _think(stadium, state)
-            lcmt = s.restart(lcmt)
-    finally:
-        poller.defer = False
-        poller.flush()
+        if think:
+            await _think(stadium, state)
+        lcmt = s.restart(lcmt)
 
 
 async def _run_plan(stadium: Stadium, plan: tuple[Plan, Plan], state: dict[str, float],
@@ -319,7 +305,7 @@ async def _run_plan(stadium: Stadium, plan: tuple[Plan, Plan], state: dict[str, 
 
     Each tick's phases are looked up once, as bound methods, with whether one of them is the
     step; a tick where nothing fires and nobody thinks is passed over. Why: the timer's own
-    calls (a name lookup per phase, the defer check on every tick) were a good part of the
+    calls (a name lookup per phase on every tick) were a good part of the
     Python calls of a training cycle.
     """
     steps = 0
@@ -332,7 +318,6 @@ async def _run_plan(stadium: Stadium, plan: tuple[Plan, Plan], state: dict[str, 
                 return
             if not phases and not think:
                 continue
-            _set_defer(stadium)
             for phase in phases:
                 _run(stadium, phase)
             if stepping:
@@ -342,15 +327,6 @@ async def _run_plan(stadium: Stadium, plan: tuple[Plan, Plan], state: dict[str, 
             if think:
                 await _think(stadium, state)
         period = repeat
-
-
-def _set_defer(stadium: Stadium) -> None:
-    """Queue the sends while few players play (see DEFER_MAX_PLAYERS)."""
-    poller = stadium.poller
-    defer = len(stadium.players) <= DEFER_MAX_PLAYERS
-    if defer != poller.defer:
-        poller.flush()
-        poller.defer = defer  # see Poller.flush: sent at the next read or wait
 
 
 async def _think(stadium: Stadium, state: dict[str, float]) -> None:

@@ -1,7 +1,7 @@
-"""The poller's read and send batching, on real UDP sockets on 127.0.0.1.
+"""The poller's read batching and its sends, on real UDP sockets on 127.0.0.1.
 
 A read after a block stops at a client's ``(done)`` (what it sends after waits for the next
-read), and the deferred sends leave grouped by socket, each socket's in the order made.
+read); a send goes out at once, in the order made.
 """
 
 from __future__ import annotations
@@ -69,41 +69,24 @@ def test_a_full_read_does_not_stop_at_a_done(one_client) -> None:
     assert poller.drain() == 3
 
 
-def test_deferred_sends_leave_grouped_by_socket_in_their_own_order() -> None:
+def test_sends_go_out_at_once_in_the_order_made() -> None:
     poller = Poller()
     a, b = _peer(), _peer()
     sa = poller.open_socket("127.0.0.1", 0, lambda d, x: None, peer=a.getsockname())
     sb = poller.open_socket("127.0.0.1", 0, lambda d, x: None, peer=b.getsockname())
     try:
-        poller.defer = True
-        # a cycle queues every sense_body, then every see, then every think
-        for kind in ("sense_body", "see", "think"):
+        poller.send(sa, b"(sense_body a)", a.getsockname())
+        assert a.recv(100) == b"(sense_body a)"  # no read or wait in between: sent at once
+        for kind in ("see", "think"):
             poller.send(sa, f"({kind} a)".encode(), a.getsockname())
             poller.send(sb, f"({kind} b)".encode(), b.getsockname())
-        time.sleep(0.05)
-        a.setblocking(False)
-        with pytest.raises(BlockingIOError):  # queued, not sent
-            a.recv(100)
-        a.settimeout(2.0)
-        poller.flush()
-        got_a = [a.recv(100) for _ in range(3)]
-        got_b = [b.recv(100) for _ in range(3)]
-        assert got_a == [b"(sense_body a)", b"(see a)", b"(think a)"]
-        assert got_b == [b"(sense_body b)", b"(see b)", b"(think b)"]
-        assert poller.stats.sent == 6
+        assert [a.recv(100) for _ in range(2)] == [b"(see a)", b"(think a)"]
+        assert [b.recv(100) for _ in range(2)] == [b"(see b)", b"(think b)"]
+        assert poller.stats.sent == 5
+        b.close()
+        poller.close_socket(sb)
+        poller.send(sb, b"(think b)", ("127.0.0.1", 9))  # a closed socket: dropped, counted
+        assert poller.stats.send_failed == 1 and poller.stats.sent == 5
     finally:
         poller.close()
         a.close()
-        b.close()
-
-
-def test_grouping_sends_each_client_its_cycle_back_to_back() -> None:
-    from server.net import netio
-
-    s1, s2 = object(), object()
-    queue = [(s1, b"1a", ("h", 1)), (s2, b"2a", ("h", 2)), (s1, b"1b", ("h", 1)),
-             (s2, b"2b", ("h", 2)), (s1, b"1c", ("h", 1))]
-    out = netio._by_socket(queue)  # type: ignore[arg-type]
-    assert [d for _, d, _ in out] == [b"1a", b"1b", b"1c", b"2a", b"2b"]
-    one = [(s1, b"x", ("h", 1)), (s1, b"y", ("h", 1)), (s1, b"z", ("h", 1))]
-    assert netio._by_socket(one) == one  # type: ignore[arg-type]

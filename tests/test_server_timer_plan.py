@@ -25,14 +25,6 @@ class _Stadium:
         self.players: dict = {}
         self.calls: list[str] = []
         self._errors_seen: set[str] = set()
-
-        class _Poller:
-            defer = False
-
-            def flush(self) -> None:
-                pass
-
-        self.poller = _Poller()
         for name in (*T._PHASES, "end_think_phase"):
             setattr(self, name, self._note(name))
 

@@ -288,8 +288,6 @@ class MonitorHub:
         """Every monitor's show for this cycle (Stadium::sendDisp); a monitor whose socket
         reports an error (ICMP port unreachable: it has gone) is dropped."""
         st = self.st
-        if st.monitors:
-            st.poller.flush()  # what was queued before (a monitor's init replies) goes first
         for mon in list(st.monitors):
             if not mon.connected:
                 continue

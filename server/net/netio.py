@@ -16,14 +16,12 @@ The budget is a count, not a time: which datagrams a cycle takes in must not dep
 the machine is (a 5 ms budget on a loaded machine took a coach's init before the init of its
 team's first player that had arrived earlier, and the coach was refused).
 
-Sends are plain non-blocking ``sendto``: a full socket buffer or a vanished peer never blocks the
-cycle; the datagram is dropped and counted, as a UDP server must. In synch mode, while at most
-``server.timer.DEFER_MAX_PLAYERS`` players play, the timer sets ``defer``: sends are queued
-and go out, in the order they were made, at the next read or wait (:meth:`Poller.flush`).
-Nothing is read between a synch step and its think phase, so no client can tell, except that
-a cycle's sense_body, see and think reach it back to back: it wakes once a cycle instead of
-once a datagram, and so does the server's CPU (a wake-up of a client on
-loopback is paid inside the sender's ``sendto``).
+Sends are plain non-blocking ``send``/``sendto`` calls, made as the cycle makes each datagram,
+as rcssserver makes them: a full socket buffer or a vanished peer never blocks the cycle; the
+datagram is dropped and counted, as a UDP server must. (Until the tenth session of issue 11 a
+cycle's sends were queued while few players played and went out together at the next read;
+with clients that think, as the thesis's do, sending as made lets them start while the server
+builds the rest, and it cost no more server CPU at 1 and 6 dummy players: docs/speed.md.)
 
 A client's own socket is connected to the client's address, as rcssserver's RemoteClient is, so
 the kernel reports the ICMP "port unreachable" its vanished process causes: the next send or
@@ -37,7 +35,7 @@ from __future__ import annotations
 import errno
 import select
 import socket
-from collections.abc import Callable, Sequence
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import trio
@@ -77,8 +75,6 @@ class Poller:
         self.refused: list[socket.socket] = []  # peers gone, not yet taken (take_refused)
         self._connected: set[int] = set()
         self._resume: tuple[int, int] | None = None  # where a drain cut short stopped
-        self.defer = False
-        self._queue: list[tuple[socket.socket, bytes, Addr]] = []
 
     def open_socket(self, host: str, port: int, handler: Handler, group: int = 0,
                     peer: Addr | None = None) -> socket.socket:
@@ -111,7 +107,6 @@ class Poller:
         return sock
 
     def close_socket(self, sock: socket.socket) -> None:
-        self.flush()  # what was said to the client before it left still goes
         fd = sock.fileno()
         self._connected.discard(fd)
         self.refused = [s for s in self.refused if s is not sock]
@@ -125,40 +120,21 @@ class Poller:
         sock.close()
 
     def send(self, sock: socket.socket, data: bytes, addr: Addr) -> None:
-        if self.defer:
-            self._queue.append((sock, data, addr))
+        """Send one datagram now. A client's own socket is connected to its address: ``send``
+        spares the kernel a route lookup per datagram and Python the parsing of the address."""
+        fd = sock.fileno()
+        if fd < 0:  # closed: the client has gone
+            self.stats.send_failed += 1
             return
-        self._send_now(sock, data, addr)
-
-    def flush(self) -> None:
-        """Send what ``defer`` queued, in order."""
-        if self._queue:
-            queue, self._queue = self._queue, []
-            self._transmit(_by_socket(queue) if len(queue) > 2 else queue)
-
-    def _send_now(self, sock: socket.socket, data: bytes, addr: Addr) -> None:
-        self._transmit(((sock, data, addr),))
-
-    def _transmit(self, items: Sequence[tuple[socket.socket, bytes, Addr]]) -> None:
-        """Send each datagram now. A client's own socket is connected to its address:
-        ``send`` spares the kernel a route lookup per datagram and Python the parsing of the
-        address."""
-        connected = self._connected
-        sent = 0
-        for sock, data, addr in items:
-            fd = sock.fileno()
-            if fd < 0:  # closed while its datagram was queued: it has gone
-                self.stats.send_failed += 1
-                continue
-            try:
-                if fd in connected:
-                    sock.send(data)
-                else:
-                    sock.sendto(data, addr)
-                sent += 1
-            except OSError as exc:
-                self._send_failed(sock, exc)
-        self.stats.sent += sent
+        try:
+            if fd in self._connected:
+                sock.send(data)
+            else:
+                sock.sendto(data, addr)
+        except OSError as exc:
+            self._send_failed(sock, exc)
+            return
+        self.stats.sent += 1
 
     def _send_failed(self, sock: socket.socket, exc: OSError) -> None:
         self.stats.send_failed += 1
@@ -197,7 +173,6 @@ class Poller:
         socket empty (a datagram it sent after its ``(done)`` is read at the next read, as it
         is whenever it comes a moment later).
         """
-        self.flush()
         handled = 0
         order = self._order
         budget = DRAIN_BUDGET
@@ -268,12 +243,10 @@ class Poller:
         wait costs a cancel scope, an epoll registration and a pass of trio's scheduler each
         time, which with few clients was a good part of a cycle. The caller still yields to
         trio often enough for signals to be seen."""
-        self.flush()
         return self._ep.poll(max(timeout, 0.0))
 
     async def wait(self, timeout: float) -> None:
         """Sleep until some socket is readable or ``timeout`` seconds pass."""
-        self.flush()
         if timeout <= 0:
             await trio.lowlevel.checkpoint()
             return
@@ -281,32 +254,7 @@ class Poller:
             await trio.lowlevel.wait_readable(self._ep.fileno())
 
     def close(self) -> None:
-        self.flush()
         for sock, _ in list(self._handlers.values()):
             self.close_socket(sock)
         self._ep.close()
-
-
-def _by_socket(queue: list[tuple[socket.socket, bytes, Addr]]
-               ) -> list[tuple[socket.socket, bytes, Addr]]:
-    """The queued sends grouped by socket, each socket's in the order they were made, the
-    sockets in the order of their first datagram.
-
-    Why: a synch cycle queues every player's sense_body, then every see, then every think.
-    Sent in that order, the first sense_body wakes its client, which on a busy machine takes
-    the CPU from the server (or finds its see not there yet and sleeps again) while the other
-    datagrams wait. Grouped, a client gets its whole cycle back to back and wakes once. What
-    one client receives, and in which order, is the same: only the interleaving between
-    different clients' sockets changes, which no client can see.
-    """
-    groups: dict[socket.socket, list[tuple[socket.socket, bytes, Addr]]] = {}
-    for item in queue:
-        g = groups.get(item[0])
-        if g is None:
-            groups[item[0]] = [item]
-        else:
-            g.append(item)
-    if len(groups) == 1 or len(groups) == len(queue):
-        return queue
-    return [item for g in groups.values() for item in g]
 
