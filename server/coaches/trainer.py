@@ -48,6 +48,10 @@ class TrainerCommands:
         self.st = stadium
 
     def execute(self, text: str, reply: Callable[[str], None]) -> None:
+        if text == "(done)":  # a synch trainer's every cycle: skip the head match and the names
+            if self.st.trainer is not None:
+                self.st.trainer.done = True
+            return
         m = _HEAD.match(text)
         if not m:
             reply("(error illegal_command_form)")
