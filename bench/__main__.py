@@ -15,6 +15,8 @@ SECTIONS = [
     ("server throughput (synch mode, v15 clients in another process)", "bench.server_bench"),
     ("cost of a synch cycle by players and monitors (RCSSSERVER=path: rcssserver beside)",
      "bench.cycle_cost_bench"),
+    ("a synch cycle's I/O alone in CPython, beside ours (RCSSSERVER=path: rcssserver too)",
+     "bench.io_floor_bench"),
     ("start: launch to a v19 player's first sense_body (RCSSSERVER=path: beside)",
      "bench.start_bench"),
     ("physics step", "bench.physics_bench"),
