@@ -18,6 +18,7 @@ to its deadline and datagrams are read every ``recv_step``.
 from __future__ import annotations
 
 import math
+import time
 from typing import Any
 
 import trio
@@ -213,19 +214,24 @@ async def think_phase(stadium: Stadium, state: dict[str, float]) -> bool:
     SIGTERM is seen within about 50 ms, and with no client at all the loop still yields.
     Otherwise (a test that runs clients as tasks of the same trio run, or under a mock clock)
     it waits through trio, which lets those tasks run and the clock jump.
+
+    With the thread to itself the phase reads ``time.perf_counter`` (the clock of trio's
+    ``SystemClock`` without its offset: every time kept here is compared with another of the
+    same clock); ``trio.current_time`` is three Python calls, made three to six times a cycle.
     """
     w = stadium.world
     poller = stadium.poller
     own = bool(state.get("own_thread"))
+    clock = time.perf_counter if own else trio.current_time
     waited = w.time <= 0
     if waited:
         await trio.sleep(0.05)
-        state["yielded"] = trio.current_time()
+        state["yielded"] = clock()
     targets = stadium.think_targets()
     for c in targets:
         c.done = False
         stadium.send(c, "(think)")
-    start = trio.current_time()
+    start = clock()
     deadline = start + MAX_MSEC_WAITED / 1000.0
     # Blocking in the poller, the first read waits for what the block reports (the (think)s
     # have only just gone out: an answer already there is reported at once), and each later read takes the sockets the
@@ -243,13 +249,13 @@ async def think_phase(stadium: Stadium, state: dict[str, float]) -> bool:
             state["missed"] = 0
             # Yield to trio now and then even when nobody is waited for (no clients: the
             # loop would otherwise never give the signal watcher a chance).
-            if own and trio.current_time() - state.get("yielded", 0.0) >= YIELD_S:
+            if own and clock() - state.get("yielded", 0.0) >= YIELD_S:
                 await trio.lowlevel.checkpoint()
-                state["yielded"] = trio.current_time()
+                state["yielded"] = clock()
             elif not own and not waited:
                 await trio.lowlevel.checkpoint()
             return False
-        now = trio.current_time()
+        now = clock()
         if now >= deadline:
             if ready is not None:
                 # The last read took only what a block reported (or nothing, right after the
@@ -272,7 +278,7 @@ async def think_phase(stadium: Stadium, state: dict[str, float]) -> bool:
         ready = poller.block(min(deadline - now, BLOCK_S))
         if not ready or now - state.get("yielded", 0.0) >= YIELD_S:
             await trio.lowlevel.checkpoint()
-            state["yielded"] = trio.current_time()
+            state["yielded"] = clock()
 
 
 async def run_synch(stadium: Stadium, max_cycles: int | None = None, *,
@@ -283,8 +289,9 @@ async def run_synch(stadium: Stadium, max_cycles: int | None = None, *,
     s = _Schedule(stadium.sp)
     sp = stadium.sp
     lcmt = 0.0
-    state: dict[str, float] = {"missed": 0, "yielded": trio.current_time(),
-                               "own_thread": own_thread}
+    state: dict[str, float] = {"missed": 0, "own_thread": own_thread,
+                               "yielded": time.perf_counter() if own_thread
+                               else trio.current_time()}
     plan = synch_plan(sp)
     if plan is not None:
         await _run_plan(stadium, plan, state, max_cycles)
