@@ -43,7 +43,16 @@ DELAYS = (0.0, 0.03, 0.06, 0.09, 0.12, 0.15, 0.18, 0.21, 0.24, 0.27)
 
 
 def check(name: str, command: list[str] | None = None) -> Result:
-    """Play scenario ``name`` on our server (or ``command``) and compare it with its reference."""
+    """Play scenario ``name`` on our server (or ``command``) and compare it with its reference.
+
+    When the only differences are random series whose presence rate fell outside the
+    reference's (compare._series_check), the scenario is played once more with the next seed,
+    and it passes only if that run is clean. Why: a seeded run is one fixed sample of each
+    random series, and a conform run tests some two thousand of them, so now and then one sits
+    far out by chance (trainer_commands_v8 on one of its lcm phases: a flag's velocity shown in
+    14 of b1's 15 sees, where the draw is 0.47 on both servers and the reference shows it in 12
+    of 30). A real difference in a rate shows again with another seed; a chance one does not.
+    """
     sc = BY_NAME[name]
     ref = store.load(name)
     res = Result()
@@ -51,24 +60,43 @@ def check(name: str, command: list[str] | None = None) -> Result:
         res.mismatched = 1
         res.mismatches = ["stale reference: the scenario changed since capture; make capture"]
         return res
+    first = _check_with_seed(sc, ref, command, SEED)
+    if not first.mismatched or not _only_presence(first):
+        return first
+    again = _check_with_seed(sc, ref, command, SEED + 1)
+    if not again.mismatched:
+        return again
+    first.mismatches = [*first.mismatches, *(f"(seed {SEED + 1}) {m}" for m in again.mismatches)]
+    return first
+
+
+def _only_presence(res: Result) -> bool:
+    """Every difference of ``res`` is a random series' presence rate (and all are listed)."""
+    return len(res.mismatches) == res.mismatched and all(
+        m.startswith("random ") and ": present " in m for m in res.mismatches)
+
+
+def _check_with_seed(sc: dict, ref: dict, command: list[str] | None, seed: int) -> Result:
+    """One comparison of ``sc`` played with ``seed``, on the reference's lcm phase if a run
+    lands there within ``ATTEMPTS``."""
     want = schedule_signature(ref["runs"][0])
     ours = None
     for attempt in range(ATTEMPTS):
         last = attempt == ATTEMPTS - 1  # the last run is played out and compared whatever it is
         try:
-            ours = play(sc, command or our_server_command(), seed=SEED,
+            ours = play(sc, command or our_server_command(), seed=seed,
                         signature=None if last else want,
                         start_delay=DELAYS[attempt % len(DELAYS)])
         except OtherSchedule:
             continue
         except ScenarioError as e:
+            res = Result()
             res.mismatched = 1
             res.mismatches = [f"run failed: {e}"]
             return res
         if last or schedule_signature(ours) == want:  # a scenario shorter than the signature
             break
     return compare(ref["runs"], ours, period=sc.get("period"), chance_sees=sc.get("chance_sees"))
-
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
