@@ -18,7 +18,6 @@ to its deadline and datagrams are read every ``recv_step``.
 from __future__ import annotations
 
 import math
-import time
 from typing import Any
 
 import trio
@@ -215,14 +214,14 @@ async def think_phase(stadium: Stadium, state: dict[str, float]) -> bool:
     Otherwise (a test that runs clients as tasks of the same trio run, or under a mock clock)
     it waits through trio, which lets those tasks run and the clock jump.
 
-    With the thread to itself the phase reads ``time.perf_counter`` (the clock of trio's
-    ``SystemClock`` without its offset: every time kept here is compared with another of the
-    same clock); ``trio.current_time`` is three Python calls, made three to six times a cycle.
+    The phase reads the run's clock through its bound ``current_time`` (one Python call, the
+    same times as ``trio.current_time``, which is three and was made three to six times a
+    cycle; a test's MockClock is that clock too).
     """
     w = stadium.world
     poller = stadium.poller
     own = bool(state.get("own_thread"))
-    clock = time.perf_counter if own else trio.current_time
+    clock = trio.lowlevel.current_clock().current_time
     waited = w.time <= 0
     if waited:
         await trio.sleep(0.05)
@@ -289,9 +288,8 @@ async def run_synch(stadium: Stadium, max_cycles: int | None = None, *,
     s = _Schedule(stadium.sp)
     sp = stadium.sp
     lcmt = 0.0
-    state: dict[str, float] = {"missed": 0, "own_thread": own_thread,
-                               "yielded": time.perf_counter() if own_thread
-                               else trio.current_time()}
+    state: dict[str, float] = {"missed": 0, "yielded": trio.current_time(),
+                               "own_thread": own_thread}
     plan = synch_plan(sp)
     if plan is not None:
         await _run_plan(stadium, plan, state, max_cycles)
