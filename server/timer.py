@@ -233,9 +233,9 @@ async def think_phase(stadium: Stadium, state: dict[str, float]) -> bool:
     start = clock()
     deadline = start + MAX_MSEC_WAITED / 1000.0
     # Blocking in the poller, the first read waits for what the block reports (the (think)s
-    # have only just gone out: an answer already there is reported at once), and each later read takes the sockets the
-    # block found ready (see Poller.drain). With nobody to wait for, the one read is a full
-    # drain: it is what takes in a newcomer's init.
+    # have only just gone out: an answer already there is reported at once), and each later
+    # read takes the sockets the block found ready (see Poller.drain). With nobody to wait for,
+    # the one read is a full drain: it is what takes in a newcomer's init.
     waiting = any(c.connected for c in targets)
     ready: list[tuple[int, int]] | None = [] if own and waiting else None
     while True:
