@@ -25,6 +25,7 @@ import numpy as np
 
 from server.physics import commands as C
 from server.physics.compiled import njit
+from server.sensors.see_numtext import POW10  # exact doubles, shared with the number writer
 
 __all__ = ["take", "warm_up"]
 
@@ -40,7 +41,6 @@ _LEG_OTHER = C.LEG_OTHER
 # command codes of this reader (the body kinds above, then these)
 _NECK = 100
 _DONE = 101
-_POW10 = np.array([10.0 ** i for i in range(23)])  # exact doubles
 
 
 @njit(cache=True)
@@ -108,7 +108,7 @@ def _number(buf, p, n):  # pragma: no cover
         return True, float(-m if neg else m), p
     if frac == 0 or frac > 22:  # REAL: at least one decimal
         return False, 0.0, p
-    v = float(m) / _POW10[frac]
+    v = float(m) / POW10[frac]
     return True, (-v if neg else v), p
 
 

@@ -26,9 +26,6 @@ class _Poller:
         self.clock = clock
         self.blocks = 0
 
-    def flush(self) -> None:
-        pass
-
     def block(self, timeout: float) -> list:
         # frozen for 2 s (past the deadline), and woken with nothing reported
         self.blocks += 1

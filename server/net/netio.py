@@ -18,10 +18,10 @@ team's first player that had arrived earlier, and the coach was refused).
 
 Sends are plain non-blocking ``send``/``sendto`` calls, made as the cycle makes each datagram,
 as rcssserver makes them: a full socket buffer or a vanished peer never blocks the cycle; the
-datagram is dropped and counted, as a UDP server must. (Until the tenth session of issue 11 a
-cycle's sends were queued while few players played and went out together at the next read;
-with clients that think, as the thesis's do, sending as made lets them start while the server
-builds the rest, and it cost no more server CPU at 1 and 6 dummy players: docs/speed.md.)
+datagram is dropped and counted, as a UDP server must. Why not queue a cycle's sends and send
+them together: clients that think, as the thesis's do, then wait until the server has built
+the whole cycle; sent as made they start on the other core meanwhile, and a queue saved no
+server CPU either (measured side by side: docs/speed.md, issue 11's tenth session).
 
 A client's own socket is connected to the client's address, as rcssserver's RemoteClient is, so
 the kernel reports the ICMP "port unreachable" its vanished process causes: the next send or
