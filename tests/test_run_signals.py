@@ -97,8 +97,16 @@ def test_a_sigkilled_runner_takes_its_children_with_it(tmp_path: Path) -> None:
     for u in (1, 2):
         with np.load(out / f"attacker{u}_q.npz") as q:
             assert q["without_ball"].shape == (states.N_WITHOUT_BALL, 2)
-        assert "stopped by SIGTERM" in (out / "logs" / f"attacker{u}.log").read_text()
+        assert "stopped by SIGTERM" in (out / "logs" / f"attacker{u}.log").read_text(), \
+            _logs(out / "logs")
     assert len(rows(out / "trainer_episodes.csv")) >= 2
+
+
+def _logs(folder: Path) -> str:
+    """Every process's log, its last lines: a rare failure here (an attacker's log empty, its
+    tables written; seen once in a fresh clone) says then what each process saw."""
+    return "\n".join(f"{p.name}: {p.read_text(errors='replace')[-600:]!r}"
+                      for p in sorted(folder.glob("*.log")))
 
 
 def test_eval_passing_stops_on_sigterm(tmp_path: Path) -> None:
